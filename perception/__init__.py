@@ -1,0 +1,1 @@
+"""Perception: Board Detector, hand-eye calibration, camera models. Pure numpy and OpenCV."""

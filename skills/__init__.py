@@ -1,0 +1,1 @@
+"""Situated skills: py_trees behaviours with pre- and postconditions, and their registry."""

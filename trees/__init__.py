@@ -1,0 +1,1 @@
+"""The sequencer: YAML behavior trees, their loader, the runner and the `rgc` command."""

@@ -1,0 +1,133 @@
+"""The `rgc` command: parses arguments, dispatches to a subcommand, maps errors to exit codes.
+
+Exit status (DESIGN.md): 0 success, 1 the task failed, 2 bad input (one line, no traceback).
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib.metadata
+import sys
+from collections.abc import Callable, Sequence
+from typing import NoReturn
+
+from configs.errors import InputError, RgcError
+from trees.paths import resolve_tree
+
+EXIT_OK = 0
+EXIT_TASK_FAILED = 1
+EXIT_BAD_INPUT = 2
+
+
+class NotImplementedYet(InputError):
+    """A subcommand of the contract that has not been built yet."""
+
+    def __init__(self, command: str) -> None:
+        super().__init__(f"'rgc {command}' is not implemented yet")
+
+
+class _Parser(argparse.ArgumentParser):
+    """An ArgumentParser whose usage errors are one line on stderr and exit 2."""
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(EXIT_BAD_INPUT, f"{self.prog}: error: {message} (see '{self.prog} --help')\n")
+
+
+Handler = Callable[[argparse.Namespace], int]
+
+
+def _not_implemented(args: argparse.Namespace) -> int:
+    raise NotImplementedYet(args.command)
+
+
+def _needs_tree(args: argparse.Namespace) -> int:
+    args.tree_path = resolve_tree(args.tree)
+    return _not_implemented(args)
+
+
+def _add_tree_arg(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "tree", nargs="?", default=None, metavar="TREE",
+        help="YAML behavior tree (default: the built-in trees/taskboard.yaml)",
+    )
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The full command-line contract of DESIGN.md."""
+    try:
+        version = importlib.metadata.version("rgc")
+    except importlib.metadata.PackageNotFoundError:  # running from a source tree
+        version = "unknown"
+    parser = _Parser(
+        prog="rgc",
+        description="Autonomous robotic assembly with behavior trees and situated skills.",
+    )
+    parser.add_argument("--version", action="version", version=f"rgc {version}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    sub.required = True
+
+    p = sub.add_parser("run", help="run a tree on the simulated task board")
+    _add_tree_arg(p)
+    p.add_argument("--seed", type=int, default=0, help="world seed (board pose, noise)")
+    p.add_argument("--report", metavar="FILE.json", help="write the run report as JSON")
+    rec = p.add_mutually_exclusive_group()
+    rec.add_argument("--rrd", metavar="FILE.rrd", help="save a rerun recording")
+    rec.add_argument("--spawn", action="store_true", help="open the rerun viewer live")
+    p.add_argument("--quiet", action="store_true", help="no live tree in the terminal")
+    p.set_defaults(handler=_needs_tree)
+
+    p = sub.add_parser("bench", help="many seeded runs: the paper's Tables I and II")
+    _add_tree_arg(p)
+    p.add_argument("--runs", type=int, required=True, help="number of runs")
+    p.add_argument("--seed-base", type=int, default=0, help="first seed")
+    p.add_argument("--workers", type=int, default=None, help="parallel processes")
+    p.add_argument("--out", metavar="DIR", default="bench-out", help="output folder")
+    p.set_defaults(handler=_needs_tree)
+
+    p = sub.add_parser("validate", help="check a tree (schema, skills, ports); no simulation")
+    p.add_argument("tree", metavar="TREE", help="YAML behavior tree")
+    p.set_defaults(handler=_needs_tree)
+
+    p = sub.add_parser("show", help="print a tree, or write it as Graphviz")
+    _add_tree_arg(p)
+    p.add_argument("--dot", metavar="FILE", help="write Graphviz dot")
+    p.set_defaults(handler=_needs_tree)
+
+    p = sub.add_parser("detect", help="the Board Detector alone, against ground truth")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--report", metavar="FILE.json")
+    p.set_defaults(handler=_not_implemented)
+
+    p = sub.add_parser("calibrate", help="hand-eye calibration in simulation")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--out", metavar="FILE", default=None, help="hand_eye.yaml to write")
+    p.set_defaults(handler=_not_implemented)
+
+    p = sub.add_parser("sim", help="render or view the simulated scene")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--snapshot", metavar="FILE.png", help="render the scene to a PNG")
+    p.add_argument("--view", action="store_true", help="open MuJoCo's passive viewer")
+    p.set_defaults(handler=_not_implemented)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the `rgc` console script; returns the exit status."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    handler: Handler = args.handler
+    try:
+        return handler(args)
+    except InputError as exc:
+        print(f"rgc: error: {exc}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except RgcError as exc:
+        print(f"rgc: error: {exc}", file=sys.stderr)
+        return EXIT_TASK_FAILED
+    except KeyboardInterrupt:
+        print("rgc: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())
