@@ -57,8 +57,11 @@ def panda_description() -> PandaDescription:
             f"run: pip install '{DISTRIBUTION}>=6'"
         ) from None
     urdf = next(
-        (Path(str(f.locate())) for f in dist.files or [] if f.as_posix().endswith(
-            "robots/panda_description/urdf/panda.urdf")),
+        (
+            Path(str(f.locate()))
+            for f in dist.files or []
+            if f.as_posix().endswith("robots/panda_description/urdf/panda.urdf")
+        ),
         None,
     )
     if urdf is None or not urdf.is_file():

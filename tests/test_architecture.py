@@ -16,8 +16,12 @@ LINT_IMPORTS = Path(sys.executable).with_name("lint-imports")
 def _lint_imports(root: Path) -> subprocess.CompletedProcess[str]:
     env = dict(os.environ, PYTHONPATH=str(root))
     return subprocess.run(
-        [str(LINT_IMPORTS), "--no-cache"], cwd=root, env=env,
-        capture_output=True, text=True, timeout=300,
+        [str(LINT_IMPORTS), "--no-cache"],
+        cwd=root,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=300,
     )
 
 
@@ -28,8 +32,7 @@ def test_the_repository_keeps_every_contract() -> None:
 
 def test_mujoco_imported_in_control_breaks_a_contract(tmp_path: Path) -> None:
     for name in PACKAGES:
-        shutil.copytree(REPO / name, tmp_path / name,
-                        ignore=shutil.ignore_patterns("__pycache__"))
+        shutil.copytree(REPO / name, tmp_path / name, ignore=shutil.ignore_patterns("__pycache__"))
     shutil.copy(REPO / ".importlinter", tmp_path / ".importlinter")
     (tmp_path / "control" / "breach.py").write_text("import mujoco\n")
     result = _lint_imports(tmp_path)

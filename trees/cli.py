@@ -47,7 +47,10 @@ def _needs_tree(args: argparse.Namespace) -> int:
 
 def _add_tree_arg(p: argparse.ArgumentParser) -> None:
     p.add_argument(
-        "tree", nargs="?", default=None, metavar="TREE",
+        "tree",
+        nargs="?",
+        default=None,
+        metavar="TREE",
         help="YAML behavior tree (default: the built-in trees/taskboard.yaml)",
     )
 
