@@ -1,0 +1,239 @@
+"""The simulated world: the `Robot`, `Gripper` and `Camera` interfaces, the judge, the truth.
+
+``World(seed)`` draws the board pose from the placement region, builds and compiles the scene,
+puts the arm at its home pose with the fingers open, and lets the objects settle in their
+holders; then ``t = 0``. The controller callback runs at 1 kHz inside ``robot.step(dt)``.
+Skills get ``world.robot``, ``world.gripper`` and ``world.camera`` only; ``world.truth`` and
+``world.judge`` are for tests, benchmarks and reports.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import mujoco
+import numpy as np
+from numpy.typing import NDArray
+
+from configs.errors import InputError, RgcError
+from control.interfaces import Controller, RobotState
+from sim.camera import SimCamera
+from sim.gripper import GripperMemory, SimGripper
+from sim.judge import Judge, JudgeMemory
+from sim.panda import PandaNames
+from sim.physics import TIMESTEP
+from sim.scene import (
+    SceneExtras,
+    WorldConfig,
+    build_scene_spec,
+    load_world_config,
+    sample_board_pose,
+)
+from sim.taskboard import TaskBoardSensors
+from sim.truth import Truth
+
+_STATE_SPEC = mujoco.mjtState.mjSTATE_INTEGRATION
+
+
+class RobotFault(RgcError):
+    """The robot refused a command (like libfranka's reflexes): non-finite torques."""
+
+
+@dataclass(frozen=True)
+class WorldSnapshot:
+    """Everything needed to put a World back exactly where it was."""
+
+    physics: NDArray[np.float64]
+    gripper: GripperMemory
+    judge: JudgeMemory
+    rng_state: dict[str, Any]
+    tau_commanded: NDArray[np.float64]
+
+
+class SimRobot:
+    """The `Robot` interface over MuJoCo (see control.interfaces)."""
+
+    def __init__(self, world: World) -> None:
+        self._w = world
+        m, names = world.model, PandaNames()
+        self._qadr = np.array([m.joint(j).qposadr[0] for j in names.arm_joints])
+        self._vadr = np.array([m.joint(j).dofadr[0] for j in names.arm_joints])
+        self._act = np.array([m.actuator(a).id for a in names.arm_actuators])
+        self._finger_act = m.actuator(names.finger_actuator).id
+        self._tendon = m.tendon(names.finger_tendon).id
+        self._limit = np.asarray(world.config.robot.arm.torque_limit)
+        self._brake_torque = world.config.robot.arm.brake_torque
+        self.controller: Controller | None = None
+        self.tau_commanded = np.zeros(7)
+        self._zero = np.zeros(7)
+        self._engage_brakes(True)
+
+    # -- the Robot protocol ------------------------------------------------------------------
+    def state(self) -> RobotState:
+        d = self._w.data
+        return RobotState(
+            t=float(d.time),
+            q=d.qpos[self._qadr].copy(),
+            dq=d.qvel[self._vadr].copy(),
+            tau_measured=d.qfrc_actuator[self._vadr].copy(),
+            tau_commanded=self.tau_commanded.copy(),
+            gripper_width=float(d.ten_length[self._tendon]),
+        )
+
+    def set_controller(self, controller: Controller | None) -> None:
+        self.controller = controller
+        self._engage_brakes(controller is None)
+
+    def _engage_brakes(self, engaged: bool) -> None:
+        # The brakes are friction on the joints (a constraint, hence implicit and stable), not
+        # the motors, so they are not bound by the torque limits.
+        self._w.model.dof_frictionloss[self._vadr] = self._brake_torque if engaged else 0.0
+
+    @property
+    def brakes_engaged(self) -> bool:
+        return self.controller is None
+
+    def step(self, dt: float) -> None:
+        n = round(dt / TIMESTEP)
+        if n < 1 or abs(n * TIMESTEP - dt) > 1e-9:
+            raise InputError(f"step dt must be a positive multiple of {TIMESTEP} s, got {dt}")
+        for _ in range(n):
+            self._cycle()
+
+    # -- one 1 ms cycle ----------------------------------------------------------------------
+    def _cycle(self) -> None:
+        w, d = self._w, self._w.data
+        if self.controller is not None:
+            tau = np.asarray(self.controller.compute(self.state()), dtype=float)
+            if tau.shape != (7,) or not np.all(np.isfinite(tau)):
+                self.set_controller(None)
+                raise RobotFault(f"controller commanded invalid torques {tau!r}; brakes engaged")
+            tau = np.clip(tau, -self._limit, self._limit)
+        else:
+            tau = self._zero
+        self.tau_commanded = tau
+        d.ctrl[self._act] = tau
+        d.ctrl[self._finger_act] = w.gripper.update(TIMESTEP)
+        mujoco.mj_step(w.model, d)
+        if w.sensors is not None:
+            w.judge.update(float(d.time), w.sensors.read(d))
+
+
+class World:
+    """A seeded simulated cell: Panda, wrist camera, task board, judge.
+
+    Args:
+        seed: draws the board pose and seeds all sensor noise.
+        config: defaults to the shipped configs/.
+        base_T_board: place the board here instead of drawing its pose.
+        with_board: ``False`` builds the robot and table alone (no board, no judge input).
+        extras: adds test fixtures to the scene spec before it is compiled.
+    """
+
+    def __init__(
+        self,
+        seed: int = 0,
+        config: WorldConfig | None = None,
+        base_T_board: NDArray[np.float64] | None = None,
+        *,
+        with_board: bool = True,
+        extras: SceneExtras | None = None,
+    ) -> None:
+        self.seed = seed
+        self.config = config or load_world_config()
+        self.rng = np.random.default_rng(seed)
+        if base_T_board is None:
+            top = self.config.board.top_height
+            base_T_board = sample_board_pose(self.rng, self.config.cell.placement, top)
+        self.base_T_board = np.array(base_T_board, dtype=float)
+        self.has_board = with_board
+        self.spec = build_scene_spec(self.config, self.base_T_board if with_board else None, extras)
+        self.model = self.spec.compile()
+        self.data = mujoco.MjData(self.model)
+        self._names = PandaNames()
+        self._tendon = self.model.tendon(self._names.finger_tendon).id
+        self._ee_body = self.model.body(self._names.ee_body).id
+        self._put_robot_home()
+        self.sensors = TaskBoardSensors(self.model, self.config.board) if with_board else None
+        self.judge = Judge()
+        self.gripper = SimGripper(self.config.robot.hand, self._finger_width)
+        self.robot = SimRobot(self)
+        self.camera = SimCamera(
+            self.model,
+            self.data,
+            self.config.camera,
+            self.rng,
+            self.ee_pose,
+            lambda: self.data.time,
+        )
+        self.truth = Truth(self)
+        self._settle(self.config.cell.settle_time)
+        self._initial = self.snapshot()
+
+    def _put_robot_home(self) -> None:
+        m, d = self.model, self.data
+        for name, q in zip(self._names.arm_joints, self.config.robot.arm.home_q, strict=True):
+            d.qpos[m.joint(name).qposadr[0]] = q
+        half = self.config.robot.hand.max_width / 2
+        for name in self._names.finger_joints:
+            d.qpos[m.joint(name).qposadr[0]] = half
+        mujoco.mj_forward(m, d)
+
+    def _settle(self, duration: float) -> None:
+        steps = round(duration / TIMESTEP)
+        if steps:
+            judge = self.judge
+            self.judge = Judge()  # settling is before the trial's clock exists
+            self.robot.step(steps * TIMESTEP)
+            self.judge = judge
+        self.data.time = 0.0
+        mujoco.mj_forward(self.model, self.data)
+
+    def _finger_width(self) -> tuple[float, float]:
+        return float(self.data.ten_length[self._tendon]), float(
+            self.data.ten_velocity[self._tendon]
+        )
+
+    # -- accessors ---------------------------------------------------------------------------
+    @property
+    def time(self) -> float:
+        """Simulated time, s (the judge's clock)."""
+        return float(self.data.time)
+
+    def ee_pose(self) -> NDArray[np.float64]:
+        """``base_T_ee``: the hand TCP pose from the joint angles (the robot's own FK)."""
+        T = np.eye(4)
+        T[:3, :3] = self.data.xmat[self._ee_body].reshape(3, 3)
+        T[:3, 3] = self.data.xpos[self._ee_body]
+        return T
+
+    # -- reset, snapshot, restore ------------------------------------------------------------
+    def snapshot(self) -> WorldSnapshot:
+        size = mujoco.mj_stateSize(self.model, _STATE_SPEC)
+        physics = np.empty(size)
+        mujoco.mj_getState(self.model, self.data, physics, _STATE_SPEC)
+        return WorldSnapshot(
+            physics=physics,
+            gripper=GripperMemory(**vars(self.gripper.mem)),
+            judge=self.judge.snapshot(),
+            rng_state=self.rng.bit_generator.state,
+            tau_commanded=self.robot.tau_commanded.copy(),
+        )
+
+    def restore(self, snap: WorldSnapshot) -> None:
+        """Put the world back to ``snap``; the robot's brakes are engaged (no controller)."""
+        mujoco.mj_setState(self.model, self.data, snap.physics, _STATE_SPEC)
+        mujoco.mj_forward(self.model, self.data)
+        self.gripper.mem = GripperMemory(**vars(snap.gripper))
+        self.judge.restore(snap.judge)
+        self.rng.bit_generator.state = snap.rng_state
+        self.robot.set_controller(None)
+        self.robot.tau_commanded = snap.tau_commanded.copy()
+
+    def reset(self) -> None:
+        """Back to t = 0 of this seed: objects in their holders, arm at home, judge cleared."""
+        self.restore(self._initial)
+
+    def close(self) -> None:
+        self.camera.close()
