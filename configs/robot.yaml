@@ -33,3 +33,8 @@ hand:
     center_z: 0.0452                    # m, in the finger frame (the URDF tip's height)
     friction: [1.2, 0.01, 0.0002]
     condim: 6
+    # Contact softness of the pads (they take precedence over the object's): a stiff rubber
+    # coating. MuJoCo scales contact stiffness with the effective mass, so light parts (a
+    # 23 g cell) need a short time constant to be squeezed without sinking into the pads.
+    solref: [0.003, 1.0]                       # time constant s (>= 2 steps), damping ratio
+    solimp: [0.99, 0.999, 0.0005, 0.5, 2.0]

@@ -34,8 +34,12 @@ class PadConfig:
     center_z: float
     friction: Vec3 = field(metadata=bounds(lo=0.0))
     condim: int = 6
+    solref: tuple[float, float] = (0.003, 1.0)
+    solimp: tuple[float, float, float, float, float] = (0.99, 0.999, 0.0005, 0.5, 2.0)
 
     def __post_init__(self) -> None:
+        if self.solref[0] < 0.002:
+            raise ValueError("pad.solref time constant must be >= 0.002 s (two 1 ms steps)")
         if self.condim not in (1, 3, 4, 6):
             raise ValueError(f"condim must be 1, 3, 4 or 6, got {self.condim}")
 

@@ -92,6 +92,8 @@ def _add_pads(spec: mujoco.MjSpec, cfg: RobotConfig, finger_mat: str, pad_mat: s
             friction=list(pad.friction),
             condim=pad.condim,
             material=pad_mat,
+            solref=list(pad.solref),
+            solimp=list(pad.solimp),
         )
         set_contact_group(g, "robot")
         g.priority = 1  # the pad's friction wins over the object's

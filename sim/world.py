@@ -61,7 +61,6 @@ class SimRobot:
         self._vadr = np.array([m.joint(j).dofadr[0] for j in names.arm_joints])
         self._act = np.array([m.actuator(a).id for a in names.arm_actuators])
         self._finger_act = m.actuator(names.finger_actuator).id
-        self._tendon = m.tendon(names.finger_tendon).id
         self._limit = np.asarray(world.config.robot.arm.torque_limit)
         self._brake_torque = world.config.robot.arm.brake_torque
         self.controller: Controller | None = None
@@ -78,7 +77,7 @@ class SimRobot:
             dq=d.qvel[self._vadr].copy(),
             tau_measured=d.qfrc_actuator[self._vadr].copy(),
             tau_commanded=self.tau_commanded.copy(),
-            gripper_width=float(d.ten_length[self._tendon]),
+            gripper_width=self._w._finger_width()[0],
         )
 
     def set_controller(self, controller: Controller | None) -> None:
@@ -144,7 +143,7 @@ class World:
         self.config = config or load_world_config()
         self.rng = np.random.default_rng(seed)
         if base_T_board is None:
-            top = self.config.board.top_height
+            top = self.config.board.housing.size[2]
             base_T_board = sample_board_pose(self.rng, self.config.cell.placement, top)
         self.base_T_board = np.array(base_T_board, dtype=float)
         self.has_board = with_board
@@ -152,7 +151,8 @@ class World:
         self.model = self.spec.compile()
         self.data = mujoco.MjData(self.model)
         self._names = PandaNames()
-        self._tendon = self.model.tendon(self._names.finger_tendon).id
+        self._finger_qadr = [self.model.joint(j).qposadr[0] for j in self._names.finger_joints]
+        self._finger_vadr = [self.model.joint(j).dofadr[0] for j in self._names.finger_joints]
         self._ee_body = self.model.body(self._names.ee_body).id
         self._put_robot_home()
         self.sensors = TaskBoardSensors(self.model, self.config.board) if with_board else None
@@ -191,9 +191,15 @@ class World:
         mujoco.mj_forward(self.model, self.data)
 
     def _finger_width(self) -> tuple[float, float]:
-        return float(self.data.ten_length[self._tendon]), float(
-            self.data.ten_velocity[self._tendon]
-        )
+        """Finger distance (m) and its rate (m/s), from the state (qpos, qvel).
+
+        Not from derived quantities such as tendon lengths, which mj_step leaves one step
+        behind: so a restored snapshot replays exactly.
+        """
+        q, v = self.data.qpos, self.data.qvel
+        a, b = self._finger_qadr
+        va, vb = self._finger_vadr
+        return float(q[a] + q[b]), float(v[va] + v[vb])
 
     # -- accessors ---------------------------------------------------------------------------
     @property
@@ -224,7 +230,10 @@ class World:
     def restore(self, snap: WorldSnapshot) -> None:
         """Put the world back to ``snap``; the robot's brakes are engaged (no controller)."""
         mujoco.mj_setState(self.model, self.data, snap.physics, _STATE_SPEC)
-        mujoco.mj_forward(self.model, self.data)
+        mujoco.mj_forward(self.model, self.data)  # fresh poses for readers
+        # mj_forward leaves its own solution as the solver's warm start: put back the saved one
+        # so that the replay is exact.
+        mujoco.mj_setState(self.model, self.data, snap.physics, _STATE_SPEC)
         self.gripper.mem = GripperMemory(**vars(snap.gripper))
         self.judge.restore(snap.judge)
         self.rng.bit_generator.state = snap.rng_state

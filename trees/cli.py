@@ -45,6 +45,19 @@ def _needs_tree(args: argparse.Namespace) -> int:
     return _not_implemented(args)
 
 
+def _sim(args: argparse.Namespace) -> int:
+    from sim import snapshot  # imports mujoco: only when needed
+    from sim.world import World
+
+    world = World(seed=args.seed)
+    if args.snapshot:
+        path = snapshot.render_snapshot(world, args.snapshot)
+        print(f"wrote {path} (seed {args.seed})")
+    else:
+        snapshot.view(world)
+    return EXIT_OK
+
+
 def _add_tree_arg(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "tree",
@@ -108,9 +121,10 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("sim", help="render or view the simulated scene")
     p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--snapshot", metavar="FILE.png", help="render the scene to a PNG")
-    p.add_argument("--view", action="store_true", help="open MuJoCo's passive viewer")
-    p.set_defaults(handler=_not_implemented)
+    how = p.add_mutually_exclusive_group(required=True)
+    how.add_argument("--snapshot", metavar="FILE.png", help="render the scene to a PNG")
+    how.add_argument("--view", action="store_true", help="open MuJoCo's passive viewer")
+    p.set_defaults(handler=_sim)
     return parser
 
 

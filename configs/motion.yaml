@@ -1,0 +1,23 @@
+# Motion: trajectories, the joint trajectory controller, IK and the planner. SI units.
+trajectory:
+  # Fractions of Franka's velocity, acceleration and jerk limits (configs/robot.yaml).
+  velocity_scale: 0.5
+  acceleration_scale: 0.3
+  jerk_scale: 0.1
+joint_controller:
+  # Joint impedance around the trajectory, on top of feed-forward inverse dynamics.
+  stiffness: [600.0, 600.0, 600.0, 600.0, 250.0, 150.0, 50.0]   # Nm/rad
+  damping_ratio: 1.0        # D = 2 zeta sqrt(K M_ii) from the inertia at start
+ik:
+  seeds: 8                  # the current configuration, home, then random ones
+  max_iterations: 300
+  position_tolerance: 1.0e-5   # m
+  rotation_tolerance: 1.0e-4   # rad
+  joint_limit_margin: 0.01     # rad kept from every joint limit
+  damping: 1.0e-6
+planner:
+  timeout: 2.0              # s
+  range: 0.3                # rad, RRT-Connect's step
+  check_resolution: 0.004   # fraction of the joint space's extent between motion checks
+  obstacle_padding: 0.01    # m added around every environment obstacle
+  joint_limit_margin: 0.01  # rad

@@ -1,0 +1,57 @@
+# Parameterizable Compliant Assembly Controller (paper Algorithm 2), one entry per task.
+#
+# Six-axis values are given per axis of the TASK FRAME — x, y, z (N, N/m) and rx, ry, rz (Nm,
+# Nm/rad) — as a mapping (missing axes keep the default) or as a list of six. As in the paper,
+# an axis is force-controlled (PID on the contact force) when its stiffness is 0, and
+# stiffness-controlled (Cartesian impedance) otherwise; an axis may not have both a stiffness
+# and a desired force. The task frame is the hand frame at controller start turned by
+# frame_rpy_deg (a skill may pass another, e.g. aligned with the board).
+#
+# force is what the hand applies to the environment (+z of the hand frame points out of the
+# fingers, into the part). Gains: force_kp (1), force_ki (1/s), force_kd (s); stiffness (N/m,
+# Nm/rad) and stiffness_i (N/(m s), Nm/(rad s)). Damping is critically damped per axis from the
+# Cartesian inertia at start, D = 2 zeta sqrt(K Lambda); force axes get free_damping.
+defaults:
+  frame_rpy_deg: [0.0, 0.0, 0.0]
+  stiffness: {x: 1500.0, y: 1500.0, z: 1500.0, rx: 80.0, ry: 80.0, rz: 80.0}
+  stiffness_i: {x: 0.0, y: 0.0, z: 0.0, rx: 0.0, ry: 0.0, rz: 0.0}
+  damping_ratio: 1.0
+  free_damping: {x: 30.0, y: 30.0, z: 30.0, rx: 1.0, ry: 1.0, rz: 1.0}
+  force: {x: 0.0, y: 0.0, z: 0.0, rx: 0.0, ry: 0.0, rz: 0.0}
+  force_kp: {x: 0.5, y: 0.5, z: 0.5, rx: 0.5, ry: 0.5, rz: 0.5}
+  force_ki: {x: 8.0, y: 8.0, z: 8.0, rx: 8.0, ry: 8.0, rz: 8.0}
+  force_kd: {x: 0.005, y: 0.005, z: 0.005, rx: 0.0, ry: 0.0, rz: 0.0}
+  force_integral_limit: {x: 40.0, y: 40.0, z: 40.0, rx: 3.0, ry: 3.0, rz: 3.0}
+  derivative_cutoff_hz: 20.0
+  wiggle:
+    enabled: false          # the paper's insertionTask flag
+    frequency_hz: 2.0
+    amplitude_deg: 1.0
+    phase_deg: 90.0         # ry lags rx by this: a circular wobble
+  nullspace_stiffness: 10.0  # Nm/rad towards the posture at start
+  nullspace_damping: 2.0     # Nm s/rad
+  bias_window_s: 0.05        # the observer settles and is tared before force control starts
+
+tasks:
+  hold: {}
+  press_button:
+    stiffness: {z: 0.0}
+    force: {z: 10.0}
+  insert_key:
+    stiffness: {z: 0.0}
+    force: {z: 6.0}
+    wiggle: {enabled: true, frequency_hz: 2.0, amplitude_deg: 1.5}
+  turn_key:
+    stiffness: {z: 0.0, rz: 0.0}
+    force: {z: 3.0, rz: 0.25}
+  insert_plug:
+    stiffness: {z: 0.0}
+    force: {z: 12.0}
+    wiggle: {enabled: true, frequency_hz: 2.0, amplitude_deg: 1.0}
+  pull_out:
+    stiffness: {z: 0.0}
+    force: {z: -15.0}
+  insert_battery:
+    stiffness: {z: 0.0}
+    force: {z: 8.0}
+    wiggle: {enabled: true, frequency_hz: 2.0, amplitude_deg: 1.0}

@@ -1,0 +1,142 @@
+"""The Panda's kinematics and dynamics in Pinocchio, from the URDF that MuJoCo loads too.
+
+The model keeps the hand's two finger joints (9 DoF), so gravity and inertia match the
+simulated and the real robot for any finger opening; every method takes the 7 arm joint
+positions (and the finger distance where it matters) and returns the arm's 7-DoF quantities.
+Jacobians are LOCAL_WORLD_ALIGNED: the velocity of the ``ee`` frame's origin and its angular
+velocity, both in the base frame.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+from numpy.typing import NDArray
+
+from configs.assets import panda_description
+from control.robot_config import ArmConfig, load_robot_config
+
+EE_FRAME = "panda_hand_tcp"
+N_ARM = 7
+Vec = NDArray[np.float64]
+Mat = NDArray[np.float64]
+
+
+@dataclass(slots=True)
+class Dynamics:
+    """What a 1 kHz controller needs from the model, computed in one pass.
+
+    Attributes:
+        p: ``ee`` position in the base frame, m.
+        R: ``ee`` orientation, base_R_ee.
+        J: 6x7 frame Jacobian, LOCAL_WORLD_ALIGNED.
+        g: 7 gravity torques, Nm.
+        eta: 7 Coriolis and centrifugal torques C(q, dq) dq, Nm.
+    """
+
+    p: Vec
+    R: Mat
+    J: Mat
+    g: Vec
+    eta: Vec
+
+
+class RobotModel:
+    """Pinocchio model of the Panda with Franka's limits (configs/robot.yaml)."""
+
+    def __init__(self, arm: ArmConfig | None = None) -> None:
+        self.arm = arm or load_robot_config().arm
+        self.urdf = panda_description().urdf
+        self.model = pin.buildModelFromUrdf(str(self.urdf))
+        self.model.armature[:N_ARM] = self.arm.armature
+        self.data = self.model.createData()
+        self.ee_frame = self.model.getFrameId(EE_FRAME)
+        self.q_lower = self.model.lowerPositionLimit[:N_ARM].copy()
+        self.q_upper = self.model.upperPositionLimit[:N_ARM].copy()
+        self.v_max = np.asarray(self.arm.velocity_limit)
+        self.a_max = np.asarray(self.arm.acceleration_limit)
+        self.j_max = np.asarray(self.arm.jerk_limit)
+        self.tau_max = np.asarray(self.arm.torque_limit)
+        self.home_q = np.asarray(self.arm.home_q)
+        self._q = pin.neutral(self.model)
+        self._v = np.zeros(self.model.nv)
+        self._T = np.eye(4)
+
+    def load(self, q: Vec, width: float, dq: Vec | None = None) -> tuple[Vec, Vec]:
+        """Write the arm state into the model's full (9-DoF) configuration and velocity.
+
+        Returns the model's own q and v arrays (reused: read them, do not keep them).
+        """
+        self._q[:N_ARM] = q
+        self._q[N_ARM:] = 0.5 * width
+        if dq is not None:
+            self._v[:N_ARM] = dq
+        return self._q, self._v
+
+    def _ee_pose(self) -> Mat:
+        oMf = self.data.oMf[self.ee_frame]
+        self._T[:3, :3] = oMf.rotation
+        self._T[:3, 3] = oMf.translation
+        return self._T.copy()
+
+    def fk(self, q: Vec, width: float = 0.08) -> Mat:
+        """``base_T_ee`` at joint positions ``q`` (rad)."""
+        self.load(q, width)
+        pin.framesForwardKinematics(self.model, self.data, self._q)
+        return self._ee_pose()
+
+    def jacobian(self, q: Vec, width: float = 0.08) -> Mat:
+        """The 6x7 ``ee`` Jacobian (LOCAL_WORLD_ALIGNED) at ``q``."""
+        self.load(q, width)
+        J = pin.computeFrameJacobian(
+            self.model, self.data, self._q, self.ee_frame, pin.LOCAL_WORLD_ALIGNED
+        )
+        return J[:, :N_ARM].copy()
+
+    def gravity(self, q: Vec, width: float = 0.08) -> Vec:
+        """g(q), Nm."""
+        self.load(q, width)
+        return pin.computeGeneralizedGravity(self.model, self.data, self._q)[:N_ARM].copy()
+
+    def mass_matrix(self, q: Vec, width: float = 0.08) -> Mat:
+        """M(q), kg m^2 (symmetric)."""
+        self.load(q, width)
+        M = pin.crba(self.model, self.data, self._q)
+        M = np.triu(M) + np.triu(M, 1).T
+        return M[:N_ARM, :N_ARM].copy()
+
+    def coriolis(self, q: Vec, dq: Vec, width: float = 0.08) -> Vec:
+        """C(q, dq) dq, Nm."""
+        self.load(q, width, dq)
+        nle = pin.nonLinearEffects(self.model, self.data, self._q, self._v)
+        g = pin.computeGeneralizedGravity(self.model, self.data, self._q)
+        return (nle - g)[:N_ARM].copy()
+
+    def inverse_dynamics(self, q: Vec, dq: Vec, ddq: Vec, width: float = 0.08) -> Vec:
+        """M(q) ddq + C(q, dq) dq + g(q), Nm (recursive Newton-Euler)."""
+        self.load(q, width, dq)
+        a = np.zeros(self.model.nv)
+        a[:N_ARM] = ddq
+        return pin.rnea(self.model, self.data, self._q, self._v, a)[:N_ARM].copy()
+
+    def dynamics(self, q: Vec, dq: Vec, width: float) -> Dynamics:
+        """Pose, Jacobian, g and C dq in one lean pass: the 1 kHz fast path.
+
+        The returned arrays are new each call (safe to keep); no mass matrix here, see
+        ``mass_matrix``.
+        """
+        m, d, fid = self.model, self.data, self.ee_frame
+        self.load(q, width, dq)
+        pin.forwardKinematics(m, d, self._q, self._v)
+        pin.computeJointJacobians(m, d, self._q)
+        oMf = pin.updateFramePlacement(m, d, fid)
+        J = pin.getFrameJacobian(m, d, fid, pin.LOCAL_WORLD_ALIGNED)[:, :N_ARM]
+        nle = pin.nonLinearEffects(m, d, self._q, self._v)[:N_ARM]
+        g = pin.computeGeneralizedGravity(m, d, self._q)[:N_ARM]
+        return Dynamics(p=oMf.translation, R=oMf.rotation, J=J, g=g, eta=nle - g)
+
+    def within_limits(self, q: Vec, margin: float = 0.0) -> bool:
+        """Whether ``q`` lies inside the joint limits shrunk by ``margin`` rad."""
+        return bool(np.all(q >= self.q_lower + margin) and np.all(q <= self.q_upper - margin))
