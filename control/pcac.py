@@ -13,7 +13,10 @@ Line by line (paper numbering), in a task frame ``base_R_task`` fixed at start:
 12. f_Imp = K_P,Imp e + K_I,Imp integral(e) - K_D,Imp J dq, on the stiffness-controlled axes,
     with K_D,Imp = 2 zeta sqrt(K_P,Imp Lambda) (critically damped for zeta = 1, Lambda the
     Cartesian inertia at start; the paper's sqrt(2) K_P is not dimensionally a damping), and a
-    ``free_damping`` on the force-controlled axes;
+    ``free_damping`` on the force-controlled axes. One addition to the paper: while wiggling,
+    the damping acts on the velocity error to the moving reference and Lambda times the
+    reference's angular acceleration is fed forward, so the hand wiggles with the set
+    amplitude instead of a lagging, smaller one;
 13. tau = g + eta + J^T (f_PID + f_Imp), plus a nullspace posture term, then Franka's torque
     and torque-rate limits.
 """
@@ -124,13 +127,32 @@ class Pcac:
         Lambda = np.linalg.inv(J @ np.linalg.solve(M, J.T))
         R6 = np.zeros((6, 6))
         R6[:3, :3] = R6[3:, 3:] = self.base_R_task
-        lam = np.diag(R6.T @ Lambda @ R6)
-        D = 2.0 * self.params.damping_ratio * np.sqrt(self._K * np.abs(lam))
+        self._Lambda_task = R6.T @ Lambda @ R6
+        self._lam = np.abs(np.diag(self._Lambda_task))
+        D = 2.0 * self.params.damping_ratio * np.sqrt(self._K * self._lam)
         self._D = np.where(self._force_axes, np.asarray(self.params.free_damping), D)
         self._R6 = R6
         self._e_int = np.zeros(6)
         self._f_int = np.zeros(6)
         self.started = True
+
+    def _wiggle(self, t: float) -> tuple[Mat, tuple[Vec, Vec]]:
+        """R_des = R_init Rx(a) Ry(b) with a = A sin(wt), b = A sin(wt - phase), and the
+        reference's twist and its derivative in the task frame (for the feed-forward)."""
+        A, w, phase = self._wiggle_a, self._wiggle_w, self._wiggle_phase
+        a = A * math.sin(w * t)
+        b = A * math.sin(w * t - phase)
+        da, db = A * w * math.cos(w * t), A * w * math.cos(w * t - phase)
+        dda, ddb = -w * w * a, -w * w * b
+        R_des = self.R_init @ rot_x(a) @ rot_y(b)
+        ca, sa = math.cos(a), math.sin(a)
+        omega = self.R_init @ np.array([da, db * ca, db * sa])  # base frame
+        alpha = self.R_init @ np.array([dda, ddb * ca, ddb * sa])
+        v_ref = np.zeros(6)
+        a_ref = np.zeros(6)
+        v_ref[3:] = self.base_R_task.T @ omega
+        a_ref[3:] = self.base_R_task.T @ alpha
+        return R_des, (v_ref, a_ref)
 
     # -- the 1 kHz cycle -------------------------------------------------------------------
     def compute(self, state: RobotState) -> Vec:
@@ -170,12 +192,9 @@ class Pcac:
 
         # Lines 5-11: pose error (with the wiggle) in the task frame.
         R_des = self.R_init
+        ff = None
         if self.params.wiggle.enabled:
-            s = self._wiggle_a
-            phase = self._wiggle_w * t
-            R_des = (
-                R_des @ rot_x(s * math.sin(phase)) @ rot_y(s * math.sin(phase - self._wiggle_phase))
-            )
+            R_des, ff = self._wiggle(t)
         e = np.empty(6)
         e[:3] = Rt.T @ (self.x_init - dyn.p)
         e[3:] = Rt.T @ (dyn.R @ pin.log3(dyn.R.T @ R_des))
@@ -185,6 +204,10 @@ class Pcac:
         v_task = R6.T @ (J @ state.dq)
         self._e_int += e * self.dt * (self._KI > 0.0)
         f_imp = self._K * e + self._KI * self._e_int - self._D * v_task
+        if ff is not None:
+            v_ref, a_ref = ff
+            stiff = ~self._force_axes
+            f_imp += stiff * (self._D * v_ref + self._Lambda_task @ a_ref)
         f_task = f_pid + f_imp
         self.commanded_wrench = f_task
 

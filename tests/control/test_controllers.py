@@ -1,0 +1,179 @@
+"""Controllers in simulation, judged by what a test bench would measure."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import mujoco
+import numpy as np
+import pytest
+
+from control.gravity import GravityCompensation
+from control.interfaces import RobotState
+from control.joint_controller import JointTrajectoryController
+from control.model import RobotModel
+from control.motion_config import load_motion_config
+from control.pcac import Pcac
+from control.pcac_config import load_pcac_config
+from control.saturation import ControlError
+from control.trajectory import plan_trajectory
+from sim.physics import set_contact_group
+from sim.world import World
+
+SURFACE_GAP = 0.004  # m between the fingertips and the surface at the start
+
+
+@pytest.fixture(scope="module")
+def model() -> RobotModel:
+    return RobotModel()
+
+
+@pytest.fixture(scope="module")
+def world() -> World:
+    return World(seed=0, with_board=False)
+
+
+def _rigid_surface(spec: mujoco.MjSpec) -> None:
+    """A stiff static block whose top is SURFACE_GAP below the fingertips at home."""
+    tip_z = 0.4869 - 0.011  # TCP height at home minus half a pad: the pads' lower edge
+    top = tip_z - SURFACE_GAP
+    body = spec.worldbody.add_body(name="surface", pos=[0.3069, 0.0, top / 2])
+    g = body.add_geom(type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.05, 0.05, top / 2])
+    set_contact_group(g, "static")
+
+
+@pytest.fixture(scope="module")
+def surface_world() -> World:
+    return World(seed=0, with_board=False, extras=_rigid_surface)
+
+
+def run(world: World, controller, seconds: float, every: float = 0.01, probe=None) -> list:
+    world.robot.set_controller(controller)
+    out = []
+    for _ in range(round(seconds / every)):
+        world.robot.step(every)
+        if probe is not None:
+            out.append(probe())
+    return out
+
+
+def test_gravity_compensation_holds_the_hand_within_1_mm_over_5_s(world, model) -> None:
+    world.reset()
+    p0 = world.ee_pose()[:3, 3]
+    drift = run(world, GravityCompensation(model), 5.0, probe=lambda: world.ee_pose()[:3, 3] - p0)
+    assert max(np.linalg.norm(d) for d in drift) < 1e-3
+
+
+def test_a_1_s_joint_trajectory_is_tracked_within_2_mm(world, model) -> None:
+    world.reset()
+    cfg = load_motion_config()
+    q0 = world.robot.state().q
+    goal = q0 + np.array([0.6, 0.35, -0.4, 0.5, 0.5, -0.5, 0.6])
+    traj = plan_trajectory(model, [q0, goal], cfg.trajectory)
+    assert 0.7 < traj.duration < 1.5
+    jtc = JointTrajectoryController(model, traj, cfg.joint_controller)
+    errors = []
+
+    def probe() -> float:
+        q_d, _, _ = traj.sample(jtc.t)
+        return float(np.linalg.norm(model.fk(q_d)[:3, 3] - world.ee_pose()[:3, 3]))
+
+    errors = run(world, jtc, traj.duration + 0.3, probe=probe)
+    assert max(errors) < 2e-3
+    assert jtc.done
+    assert np.linalg.norm(model.fk(goal)[:3, 3] - world.ee_pose()[:3, 3]) < 5e-4
+
+
+def test_pcac_presses_a_rigid_surface_with_the_desired_force(surface_world, model) -> None:
+    w = surface_world
+    w.reset()
+    params = load_pcac_config()["press_button"]
+    pcac = Pcac(model, params)
+    samples = run(
+        w,
+        pcac,
+        2.5,
+        probe=lambda: (w.truth.contact_force("surface")[2], pcac.applied_wrench[2]),
+    )
+    settled = np.array(samples[-50:])  # the last 0.5 s
+    true_force = -settled[:, 0].mean()  # the surface is pushed down
+    assert true_force == pytest.approx(params.force[2], abs=0.5)
+    assert abs(settled[:, 1].mean() - true_force) < 1.0
+
+
+def test_pcac_impedance_yields_f_over_k_under_a_push(world, model) -> None:
+    world.reset()
+    params = load_pcac_config()["hold"]
+    pcac = Pcac(model, params, base_R_task=np.eye(3))
+    run(world, pcac, 0.3)
+    p0 = world.ee_pose()[:3, 3].copy()
+    tcp = world.model.body("panda_hand_tcp").id
+    push = 10.0
+    world.data.xfrc_applied[tcp, :3] = [push, 0.0, 0.0]
+    try:
+        run(world, pcac, 1.5)
+    finally:
+        world.data.xfrc_applied[tcp, :3] = 0.0
+    dx = world.ee_pose()[0, 3] - p0[0]
+    assert dx == pytest.approx(push / params.stiffness[0], rel=0.1)
+
+
+def test_wiggle_oscillates_with_the_set_frequency_and_amplitude(world, model) -> None:
+    world.reset()
+    params = load_pcac_config()["insert_key"]
+    params = dataclasses.replace(params, stiffness=(1500.0,) * 3 + (80.0,) * 3, force=(0.0,) * 6)
+    pcac = Pcac(model, params)
+    R0 = world.ee_pose()[:3, :3]
+    angles = np.array(run(world, pcac, 3.0, every=0.002, probe=lambda: _xy_angles(R0, world)))
+    t = np.arange(1, len(angles) + 1) * 0.002
+    steady = t > 1.0
+    amp = math.radians(params.wiggle.amplitude_deg)
+    for axis in (0, 1):
+        a = angles[steady, axis]
+        assert (a.max() - a.min()) / 2 == pytest.approx(amp, rel=0.1)
+        crossings = np.count_nonzero(np.diff(np.sign(a - a.mean())) != 0)
+        freq = crossings / 2 / (t[steady][-1] - t[steady][0])
+        assert freq == pytest.approx(params.wiggle.frequency_hz, rel=0.1)
+
+
+def _xy_angles(R0: np.ndarray, world: World) -> tuple[float, float]:
+    R = R0.T @ world.ee_pose()[:3, :3]
+    return float(math.atan2(R[2, 1], R[2, 2])), float(-math.asin(np.clip(R[2, 0], -1, 1)))
+
+
+def test_commanded_torques_never_exceed_limits_or_rate(world, model) -> None:
+    world.reset()
+    params = load_pcac_config()["hold"]
+    pcac = Pcac(model, params, base_R_task=np.eye(3))
+    run(world, pcac, 0.05)
+    # yank the set point far away: saturation and rate limits must hold every cycle
+    pcac.x_init = pcac.x_init + np.array([0.3, -0.3, 0.3])
+    world.robot.set_controller(pcac)
+    taus, users = [], []
+    for _ in range(300):
+        world.robot.step(0.001)
+        s = world.robot.state()
+        taus.append(s.tau_commanded)
+        users.append(s.tau_commanded - model.gravity(s.q, s.gripper_width))
+    taus = np.array(taus)
+    assert np.all(np.abs(taus) <= model.tau_max + 1e-9)
+    assert np.max(np.abs(np.diff(np.array(users), axis=0))) <= 1.0 + 0.05  # 1000 Nm/s at 1 ms
+    world.robot.set_controller(None)
+
+
+@pytest.mark.parametrize("field", ["q", "dq", "tau_measured"])
+@pytest.mark.parametrize("bad", [np.nan, np.inf])
+def test_non_finite_inputs_raise_before_reaching_the_robot(model, field: str, bad: float) -> None:
+    state = RobotState(
+        t=0.0,
+        q=model.home_q.copy(),
+        dq=np.zeros(7),
+        tau_measured=np.zeros(7),
+        tau_commanded=np.zeros(7),
+        gripper_width=0.08,
+    )
+    getattr(state, field)[2] = bad
+    for controller in (GravityCompensation(model), Pcac(model, load_pcac_config()["hold"])):
+        with pytest.raises(ControlError, match="not finite"):
+            controller.compute(state)
