@@ -10,6 +10,7 @@ joint_controller:
   damping_ratio: 1.0        # D = 2 zeta sqrt(K M_ii) from the inertia at start
 ik:
   seeds: 8                  # the current configuration, home, then random ones
+  extra_seeds: 32           # more random seeds while none has converged
   max_iterations: 300
   position_tolerance: 1.0e-5   # m
   rotation_tolerance: 1.0e-4   # rad

@@ -29,6 +29,7 @@ class JointControllerParams:
 @dataclass(frozen=True)
 class IkParams:
     seeds: int = field(default=8, metadata=bounds(lo=1))
+    extra_seeds: int = field(default=32, metadata=bounds(lo=0))
     max_iterations: int = field(default=300, metadata=bounds(lo=1))
     position_tolerance: float = field(default=1e-5, metadata=bounds(lo=0.0, open_lo=True))
     rotation_tolerance: float = field(default=1e-4, metadata=bounds(lo=0.0, open_lo=True))

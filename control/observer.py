@@ -55,15 +55,20 @@ class MomentumObserver:
         """Take the current estimate as the zero of the external torque (a tare)."""
         self.bias = self.tau_ext.copy()
 
-    def update(self, state: RobotState, g: Vec) -> Vec:
+    def update(self, state: RobotState, g: Vec, loaded: bool = False) -> Vec:
         """One cycle; returns tau_ext minus the bias, Nm.
 
         Args:
             state: the robot state of this cycle.
             g: gravity torques at ``state.q`` (already computed by the caller).
+            loaded: the model already holds this state (``RobotModel.dynamics`` was just
+                called with it), so it need not be written again.
         """
         m, d = self._m.model, self._m.data
-        q, v = self._m.load(state.q, state.gripper_width, state.dq)
+        if loaded:
+            q, v = self._m._q, self._m._v
+        else:
+            q, v = self._m.load(state.q, state.gripper_width, state.dq)
         # p = M dq (RNEA with zero velocity and dq as acceleration, minus gravity)
         p = pin.rnea(m, d, q, self._zero_v, v)[:N_ARM] - g
         C = pin.computeCoriolisMatrix(m, d, q, v)[:N_ARM, :N_ARM]
@@ -72,7 +77,7 @@ class MomentumObserver:
             self._integral[:] = 0.0
             self.tau_ext[:] = 0.0
             self._started = True
-        self._integral += (state.tau_measured + C.T @ state.dq - g + self.tau_ext) * self.dt
+        self._integral += (state.tau_measured + state.dq @ C - g + self.tau_ext) * self.dt
         self.tau_ext = self.gain * (p - self._p0 - self._integral)
         return self.tau_ext - self.bias
 

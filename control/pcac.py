@@ -33,8 +33,8 @@ from control.interfaces import RobotState
 from control.model import RobotModel
 from control.observer import MomentumObserver
 from control.pcac_config import PcacParams
-from control.saturation import TorqueLimiter, check_state
-from control.transforms import rot_x, rot_y, rpy_to_R
+from control.saturation import TorqueLimiter, check_state, solve
+from control.transforms import rpy_to_R
 
 Vec = NDArray[np.float64]
 Mat = NDArray[np.float64]
@@ -101,7 +101,15 @@ class Pcac:
         self._force_axes = np.asarray(p.force_axes)
         self._f_des = np.asarray(p.force) * self._force_axes
         self._kp, self._ki, self._kd = (np.asarray(v) for v in (p.force_kp, p.force_ki, p.force_kd))
-        self._i_limit = np.asarray(p.force_integral_limit)
+        i_bound = np.asarray(p.force_integral_limit) / np.maximum(self._ki, 1e-12)
+        self._f_int_lo, self._f_int_hi = -i_bound, i_bound
+        self._stiff_axes = ~self._force_axes
+        self._any_force = bool(self._force_axes.any())
+        self._any_integral = bool((self._KI > 0.0).any())
+        self._KI_dt_mask = (self._KI > 0.0) * dt
+        self._wiggling = p.wiggle.enabled
+        self._kn, self._dn = p.nullspace_stiffness, p.nullspace_damping
+        self._eps6 = 1e-6 * np.eye(6)
         self._wiggle_w = 2.0 * math.pi * p.wiggle.frequency_hz
         self._wiggle_a = math.radians(p.wiggle.amplitude_deg)
         self._wiggle_phase = math.radians(p.wiggle.phase_deg)
@@ -131,91 +139,83 @@ class Pcac:
         self._lam = np.abs(np.diag(self._Lambda_task))
         D = 2.0 * self.params.damping_ratio * np.sqrt(self._K * self._lam)
         self._D = np.where(self._force_axes, np.asarray(self.params.free_damping), D)
-        self._R6 = R6
         self._e_int = np.zeros(6)
         self._f_int = np.zeros(6)
+        self._task_R_init = self.base_R_task.T @ self.R_init
         self.started = True
 
-    def _wiggle(self, t: float) -> tuple[Mat, tuple[Vec, Vec]]:
-        """R_des = R_init Rx(a) Ry(b) with a = A sin(wt), b = A sin(wt - phase), and the
-        reference's twist and its derivative in the task frame (for the feed-forward)."""
-        A, w, phase = self._wiggle_a, self._wiggle_w, self._wiggle_phase
-        a = A * math.sin(w * t)
-        b = A * math.sin(w * t - phase)
-        da, db = A * w * math.cos(w * t), A * w * math.cos(w * t - phase)
+    def _wiggle(self, t: float) -> tuple[Mat, Vec, Vec]:
+        """R_des = R_init Rx(a) Ry(b), a = A sin(wt), b = A sin(wt - phase); and the
+        reference's angular velocity and acceleration in the task frame (feed-forward)."""
+        A, w = self._wiggle_a, self._wiggle_w
+        wt = w * t
+        sa_, ca_ = math.sin(wt), math.cos(wt)
+        sb_, cb_ = math.sin(wt - self._wiggle_phase), math.cos(wt - self._wiggle_phase)
+        a, b = A * sa_, A * sb_
+        ca, sa, cb, sb = math.cos(a), math.sin(a), math.cos(b), math.sin(b)
+        Rxy = np.array([[cb, 0.0, sb], [sa * sb, ca, -sa * cb], [-ca * sb, sa, ca * cb]])
+        da, db = A * w * ca_, A * w * cb_
         dda, ddb = -w * w * a, -w * w * b
-        R_des = self.R_init @ rot_x(a) @ rot_y(b)
-        ca, sa = math.cos(a), math.sin(a)
-        omega = self.R_init @ np.array([da, db * ca, db * sa])  # base frame
-        alpha = self.R_init @ np.array([dda, ddb * ca, ddb * sa])
-        v_ref = np.zeros(6)
-        a_ref = np.zeros(6)
-        v_ref[3:] = self.base_R_task.T @ omega
-        a_ref[3:] = self.base_R_task.T @ alpha
-        return R_des, (v_ref, a_ref)
+        local = np.array([[da, db * ca, db * sa], [dda, ddb * ca, ddb * sa]])
+        twist = local @ self._task_R_init.T  # rows: omega, alpha in the task frame
+        return self.R_init @ Rxy, twist[0], twist[1]
 
     # -- the 1 kHz cycle -------------------------------------------------------------------
     def compute(self, state: RobotState) -> Vec:
         check_state(state)
-        dyn = self.model.dynamics(state.q, state.dq, state.gripper_width)
+        q, dq = state.q, state.dq
+        dyn = self.model.dynamics(q, dq, state.gripper_width)
         if not self.started:
             self._start(state, dyn)
             self.t0 = state.t
         t = state.t - self.t0
         self.t = t
-        R6, Rt = self._R6, self.base_R_task
+        Rt = self.base_R_task
         J = dyn.J
 
         # External wrench from the observer; the hand applies the opposite to the world.
-        tau_ext = self.observer.update(state, dyn.g)
-        A = J @ J.T
-        A[np.diag_indices(6)] += 1e-6
-        X = np.linalg.solve(A, J)  # (J^T)^+: 6x7
-        f_applied = -(R6.T @ (X @ tau_ext))
-        force_on = t >= self.params.bias_window_s
-        if not force_on and t + self.dt >= self.params.bias_window_s:
-            self.observer.remove_bias()
+        tau_ext = self.observer.update(state, dyn.g, loaded=True)
+        X = solve(J @ J.T + self._eps6, J)  # (J^T)^+, 6x7
+        # rows of a 6-vector reshaped (2, 3) times R: each 3-vector rotated by R^T
+        f_applied = -((X @ tau_ext).reshape(2, 3) @ Rt).ravel()
         self.applied_wrench = f_applied
+        force_on = t >= self.params.bias_window_s
 
         # Lines 1-4: PID force control on the force axes.
-        if force_on:
+        if force_on and self._any_force:
             f_err = (self._f_des - f_applied) * self._force_axes
-            self._f_int = np.clip(
-                self._f_int + f_err * self.dt,
-                -self._i_limit / np.maximum(self._ki, 1e-12),
-                self._i_limit / np.maximum(self._ki, 1e-12),
+            self._f_int = np.minimum(
+                np.maximum(self._f_int + f_err * self.dt, self._f_int_lo), self._f_int_hi
             )
-            f_d = self._deriv(f_err)
-            f_pid = (self._kp * f_err + self._ki * self._f_int + self._kd * f_d) * self._force_axes
+            f_task = self._kp * f_err + self._ki * self._f_int + self._kd * self._deriv(f_err)
         else:
-            f_pid = np.zeros(6)
+            if not force_on and t + self.dt >= self.params.bias_window_s:
+                self.observer.remove_bias()
+            f_task = np.zeros(6)
 
         # Lines 5-11: pose error (with the wiggle) in the task frame.
-        R_des = self.R_init
-        ff = None
-        if self.params.wiggle.enabled:
-            R_des, ff = self._wiggle(t)
-        e = np.empty(6)
-        e[:3] = Rt.T @ (self.x_init - dyn.p)
-        e[3:] = Rt.T @ (dyn.R @ pin.log3(dyn.R.T @ R_des))
+        if self._wiggling:
+            R_des, w_ref, dw_ref = self._wiggle(t)
+        else:
+            R_des = self.R_init
+        e = np.concatenate((self.x_init - dyn.p, dyn.R @ pin.log3(dyn.R.T @ R_des)))
+        e = (e.reshape(2, 3) @ Rt).ravel()
         self.pose_error = e
 
         # Line 12: impedance (P, I, D) on the stiffness axes, damping on all.
-        v_task = R6.T @ (J @ state.dq)
-        self._e_int += e * self.dt * (self._KI > 0.0)
-        f_imp = self._K * e + self._KI * self._e_int - self._D * v_task
-        if ff is not None:
-            v_ref, a_ref = ff
-            stiff = ~self._force_axes
-            f_imp += stiff * (self._D * v_ref + self._Lambda_task @ a_ref)
-        f_task = f_pid + f_imp
+        v_task = ((J @ dq).reshape(2, 3) @ Rt).ravel()
+        if self._any_integral:
+            self._e_int += e * self._KI_dt_mask
+            f_task += self._KI * self._e_int
+        f_task += self._K * e - self._D * v_task
+        if self._wiggling:
+            ff = self._Lambda_task[:, 3:] @ dw_ref
+            ff[3:] += self._D[3:] * w_ref
+            f_task += ff * self._stiff_axes
         self.commanded_wrench = f_task
 
-        # Line 13 and the nullspace posture term.
-        F = R6 @ f_task
-        tau_null = self.params.nullspace_stiffness * (self._posture - state.q) - (
-            self.params.nullspace_damping * state.dq
-        )
-        tau_null -= J.T @ (X @ tau_null)
-        tau_user = dyn.eta + J.T @ F + tau_null
+        # Line 13, with the nullspace posture term.
+        F = (f_task.reshape(2, 3) @ Rt.T).ravel()
+        tau_null = self._kn * (self._posture - q) - self._dn * dq
+        tau_user = dyn.eta + J.T @ (F - X @ tau_null) + tau_null
         return self.limiter(tau_user, dyn.g)

@@ -6,6 +6,8 @@ gravity: a Franka compensates gravity itself, so only that part is what libfrank
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numpy.typing import NDArray
 
@@ -19,8 +21,23 @@ class ControlError(RgcError):
     """A controller got or produced a non-finite number; nothing was sent to the robot."""
 
 
+try:  # numpy's own gufunc, without the wrapper's checks (a third of the cost at 6x6)
+    from numpy.linalg._umath_linalg import solve as _solve
+except ImportError:  # pragma: no cover - a numpy without it
+    _solve = np.linalg.solve
+
+
+def solve(A: NDArray[np.float64], B: NDArray[np.float64]) -> NDArray[np.float64]:
+    """A^-1 B for a small, well-conditioned square A (the 1 kHz path)."""
+    return _solve(A, B)
+
+
 def check_state(state: RobotState) -> None:
-    """Raise ControlError unless q, dq and the torques are all finite."""
+    """Raise ControlError unless q, dq, the torques and the finger width are all finite."""
+    # One sum is non-finite iff some element is (inf - inf is nan): a cheap 1 kHz check.
+    total = state.q.sum() + state.dq.sum() + state.tau_measured.sum() + state.gripper_width
+    if math.isfinite(total):
+        return
     for name in ("q", "dq", "tau_measured"):
         value = getattr(state, name)
         if not np.all(np.isfinite(value)):
@@ -48,9 +65,9 @@ class TorqueLimiter:
 
     def __call__(self, tau_user: Vec, g: Vec) -> Vec:
         """Total torque g + tau_user after rate and magnitude limits; raises on non-finite."""
-        if not np.all(np.isfinite(tau_user)):
+        if not math.isfinite(tau_user.sum()):
             raise ControlError(f"controller produced non-finite torques: {tau_user}")
-        delta = np.clip(tau_user - self.previous, -self.step_max, self.step_max)
-        tau = np.clip(g + self.previous + delta, -self.tau_max, self.tau_max)
+        delta = np.minimum(np.maximum(tau_user - self.previous, -self.step_max), self.step_max)
+        tau = np.minimum(np.maximum(g + self.previous + delta, -self.tau_max), self.tau_max)
         self.previous = tau - g
         return tau

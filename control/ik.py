@@ -1,0 +1,116 @@
+"""Position-level inverse kinematics for a hand goal pose, within the joint limits.
+
+Damped least squares on the SE(3) error (Pinocchio's log6 in the hand frame, with its Jacobian
+Jlog6), from several seeds: the current configuration, the home posture, then random ones
+drawn with a seeded generator (more of them, up to ``extra_seeds``, while none converged).
+Every converged solution is kept and the one nearest the current configuration wins. A goal
+that no seed reaches fails with a reason that says how far off the best attempt stayed.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+from numpy.typing import NDArray
+
+from configs.errors import InputError
+from control.model import N_ARM, RobotModel
+from control.motion_config import IkParams
+
+Vec = NDArray[np.float64]
+PANDA_REACH = 0.855  # m from joint 2 to the flange, for the error message
+
+
+class IkError(InputError):
+    """No joint configuration reaches the goal pose."""
+
+
+@dataclass(frozen=True)
+class IkSolution:
+    """A solution: joint positions (rad), residual errors (m, rad), iterations used."""
+
+    q: Vec
+    position_error: float
+    rotation_error: float
+    iterations: int
+
+
+def _solve_from(
+    model: RobotModel, goal: pin.SE3, q_seed: Vec, p: IkParams, lo: Vec, hi: Vec
+) -> IkSolution:
+    m, d, fid = model.model, model.data, model.ee_frame
+    q = pin.neutral(m)
+    q[:N_ARM] = q_seed
+    q[N_ARM:] = 0.04
+    lam = p.damping
+    err = np.zeros(6)
+    for it in range(1, p.max_iterations + 1):
+        pin.framesForwardKinematics(m, d, q)
+        iMd = d.oMf[fid].actInv(goal)
+        err = pin.log6(iMd).vector
+        if np.linalg.norm(err[:3]) < p.position_tolerance and (
+            np.linalg.norm(err[3:]) < p.rotation_tolerance
+        ):
+            return IkSolution(
+                q[:N_ARM].copy(), float(np.linalg.norm(err[:3])), float(np.linalg.norm(err[3:])), it
+            )
+        J = pin.computeFrameJacobian(m, d, q, fid, pin.LOCAL)[:, :N_ARM]
+        J = -pin.Jlog6(iMd.inverse()) @ J
+        # Levenberg-Marquardt-like damping grows with the error (robust far from the goal).
+        A = J @ J.T + (lam + 1e-3 * float(err @ err)) * np.eye(6)
+        dq = -J.T @ np.linalg.solve(A, err)
+        step = min(1.0, 0.5 / max(np.max(np.abs(dq)), 1e-12))  # at most 0.5 rad per step
+        q[:N_ARM] = np.clip(q[:N_ARM] + step * dq, lo, hi)
+    return IkSolution(
+        q[:N_ARM].copy(),
+        float(np.linalg.norm(err[:3])),
+        float(np.linalg.norm(err[3:])),
+        p.max_iterations,
+    )
+
+
+def solve_ik(
+    model: RobotModel,
+    base_T_goal: NDArray[np.float64],
+    q_current: Vec,
+    params: IkParams,
+    rng: np.random.Generator | None = None,
+) -> IkSolution:
+    """Joint positions that put the ``ee`` frame at ``base_T_goal``, nearest ``q_current``.
+
+    Raises:
+        IkError: the goal is not finite, or no seed converged (with the best residual).
+    """
+    base_T_goal = np.asarray(base_T_goal, dtype=float)
+    if base_T_goal.shape != (4, 4) or not np.all(np.isfinite(base_T_goal)):
+        raise IkError("the IK goal must be a finite 4x4 pose")
+    goal = pin.SE3(base_T_goal[:3, :3], base_T_goal[:3, 3])
+    rng = rng if rng is not None else np.random.default_rng(0)
+    lo = model.q_lower + params.joint_limit_margin
+    hi = model.q_upper - params.joint_limit_margin
+    seeds = [np.clip(q_current, lo, hi), np.clip(model.home_q, lo, hi)]
+    found: list[IkSolution] = []
+    best: IkSolution | None = None
+    tried = 0
+    while tried < params.seeds or (not found and tried < params.seeds + params.extra_seeds):
+        seed = seeds[tried] if tried < len(seeds) else rng.uniform(lo, hi)
+        tried += 1
+        sol = _solve_from(model, goal, seed, params, lo, hi)
+        if sol.position_error < params.position_tolerance and (
+            sol.rotation_error < params.rotation_tolerance
+        ):
+            found.append(sol)
+        elif best is None or sol.position_error < best.position_error:
+            best = sol
+    if found:
+        return min(found, key=lambda s: float(np.linalg.norm(s.q - q_current)))
+    assert best is not None
+    reach = float(np.linalg.norm(base_T_goal[:3, 3] - np.array([0.0, 0.0, 0.333])))
+    hint = f"; the goal is {reach:.3f} m from the shoulder (reach about {PANDA_REACH} m)"
+    raise IkError(
+        f"no joint configuration reaches the goal at {np.round(base_T_goal[:3, 3], 4).tolist()} m: "
+        f"best of {tried} seeds stays {best.position_error * 1e3:.1f} mm and "
+        f"{np.degrees(best.rotation_error):.2f} deg off{hint}"
+    )

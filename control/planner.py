@@ -1,0 +1,233 @@
+"""Collision-free joint-space motion: OMPL's RRT-Connect (as MoveIt uses) with Pinocchio/coal.
+
+States are checked against the robot's own collision geometry (the URDF's meshes as convex
+hulls, its finger boxes and the attached shapes of environment.yaml), self-collision except the
+SRDF's disabled pairs, and the environment's obstacles (padded). The path is simplified by OMPL
+and time-parametrised by Ruckig (control.trajectory). OMPL's console output is silenced unless
+``verbose``; its random generator is seeded for repeatable plans.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import coal
+import numpy as np
+import pinocchio as pin
+from numpy.typing import NDArray
+from ompl import base as ob
+from ompl import geometric as og
+from ompl import util as ou
+
+from configs.assets import panda_description
+from configs.errors import InputError
+from control.environment import EnvironmentConfig, ShapeConfig, obstacle_poses
+from control.model import N_ARM, RobotModel
+from control.motion_config import PlannerParams, TrajectoryParams
+from control.trajectory import JointTrajectory, plan_trajectory
+
+Vec = NDArray[np.float64]
+Mat = NDArray[np.float64]
+
+
+class PlanningError(InputError):
+    """No collision-free path: start or goal in collision, or none found in time."""
+
+
+def _shape(shape: ShapeConfig, padding: float) -> coal.CollisionGeometry:
+    s = shape.size
+    if shape.type == "box":
+        return coal.Box(*(v + 2 * padding for v in s))
+    if shape.type == "cylinder":
+        return coal.Cylinder(s[0] + padding, s[1] + 2 * padding)
+    return coal.Sphere(s[0] + padding)
+
+
+class CollisionChecker:
+    """Is the robot at q in collision with itself or the environment?
+
+    Args:
+        model: the robot model.
+        env: the environment model.
+        base_T_board: the estimated board pose (board obstacles are left out without one).
+        padding: m added around every obstacle.
+    """
+
+    def __init__(
+        self,
+        model: RobotModel,
+        env: EnvironmentConfig,
+        base_T_board: Mat | None = None,
+        padding: float = 0.01,
+    ) -> None:
+        self.model = model
+        m = model.model
+        panda = panda_description()
+        share = panda.root.parents[2]  # where package://example-robot-data/... resolves
+        gm = pin.buildGeomFromUrdf(m, str(panda.urdf), pin.COLLISION, package_dirs=[str(share)])
+        for g in gm.geometryObjects:
+            if isinstance(g.geometry, coal.BVHModelBase):
+                g.geometry.buildConvexRepresentation(False)
+                g.geometry = g.geometry.convex
+        for shape in env.attached:
+            frame = m.getFrameId(shape.link)
+            if frame >= m.nframes:
+                raise InputError(f"attached shape {shape.name}: no link '{shape.link}'")
+            f = m.frames[frame]
+            placement = f.placement * pin.SE3(shape.pose.T[:3, :3], shape.pose.T[:3, 3])
+            gm.addGeometryObject(
+                pin.GeometryObject(shape.name, f.parentJoint, frame, placement, _shape(shape, 0.0))
+            )
+        robot = list(range(gm.ngeoms))
+        gm.addAllCollisionPairs()
+        pin.removeCollisionPairs(m, gm, str(panda.srdf))
+        self._attached_pairs_fixup(gm, env)
+        self.obstacle_ids: list[int] = []
+        for shape, T in obstacle_poses(env, base_T_board):
+            gid = gm.addGeometryObject(
+                pin.GeometryObject(
+                    shape.name, 0, 0, pin.SE3(T[:3, :3], T[:3, 3]), _shape(shape, padding)
+                )
+            )
+            self.obstacle_ids.append(gid)
+            for r in robot:
+                if gm.geometryObjects[r].parentJoint > 1:  # the base links stand on the table
+                    gm.addCollisionPair(pin.CollisionPair(r, gid))
+        self.geom_model = gm
+        self.geom_data = pin.GeometryData(gm)
+        self._data = m.createData()
+        self._q = pin.neutral(m)
+        self.checks = 0
+
+    @staticmethod
+    def _attached_pairs_fixup(gm: pin.GeometryModel, env: EnvironmentConfig) -> None:
+        """An attached shape never collides with the link it is fixed to, nor the hand's."""
+        names = {s.name for s in env.attached}
+        for k in reversed(range(len(gm.collisionPairs))):
+            p = gm.collisionPairs[k]
+            a, b = gm.geometryObjects[p.first], gm.geometryObjects[p.second]
+            if (a.name in names or b.name in names) and (
+                a.parentJoint == b.parentJoint or {a.parentJoint, b.parentJoint} <= {7, 8, 9}
+            ):
+                gm.removeCollisionPair(p)
+
+    def in_collision(self, q: Vec, width: float = 0.08) -> bool:
+        self.checks += 1
+        self._q[:N_ARM] = q
+        self._q[N_ARM:] = 0.5 * width
+        return bool(
+            pin.computeCollisions(
+                self.model.model, self._data, self.geom_model, self.geom_data, self._q, True
+            )
+        )
+
+    def colliding_pair(self, q: Vec, width: float = 0.08) -> tuple[str, str] | None:
+        """Names of the first colliding pair at q, or None."""
+        if not self.in_collision(q, width):
+            return None
+        gm = self.geom_model
+        for k, result in enumerate(self.geom_data.collisionResults):
+            if result.isCollision():
+                p = gm.collisionPairs[k]
+                return gm.geometryObjects[p.first].name, gm.geometryObjects[p.second].name
+        return None
+
+
+@dataclass(frozen=True)
+class PlannedPath:
+    """A collision-free joint path and how it was found."""
+
+    waypoints: NDArray[np.float64]
+    planning_time: float
+    checks: int
+
+
+class Planner:
+    """RRT-Connect in the 7-D joint space within the joint limits (less a margin)."""
+
+    def __init__(
+        self, checker: CollisionChecker, params: PlannerParams, *, verbose: bool = False
+    ) -> None:
+        self.checker = checker
+        self.params = params
+        model = checker.model
+        ou.setLogLevel(ou.LogLevel.LOG_INFO if verbose else ou.LogLevel.LOG_NONE)
+        self.lo = model.q_lower + params.joint_limit_margin
+        self.hi = model.q_upper - params.joint_limit_margin
+        self.width = 0.08
+
+    def _valid(self, state) -> bool:
+        q = np.fromiter((state[i] for i in range(N_ARM)), dtype=float, count=N_ARM)
+        return not self.checker.in_collision(q, self.width)
+
+    def _check_endpoint(self, name: str, q: Vec) -> None:
+        if np.any(q < self.lo - 1e-9) or np.any(q > self.hi + 1e-9):
+            raise PlanningError(f"the {name} configuration is outside the joint limits")
+        pair = self.checker.colliding_pair(q, self.width)
+        if pair is not None:
+            raise PlanningError(
+                f"the {name} configuration is in collision: {pair[0]} with {pair[1]}"
+            )
+
+    def plan(self, q_start: Vec, q_goal: Vec, *, seed: int = 0, width: float = 0.08) -> PlannedPath:
+        """A simplified collision-free path from ``q_start`` to ``q_goal``.
+
+        Raises:
+            PlanningError: an end in collision or outside the limits, or no path in time.
+        """
+        self.width = width
+        q_start = np.asarray(q_start, dtype=float)
+        q_goal = np.asarray(q_goal, dtype=float)
+        self._check_endpoint("start", q_start)
+        self._check_endpoint("goal", q_goal)
+        checks0 = self.checker.checks
+        t0 = time.perf_counter()
+        ou.RNG.setSeed(int(seed) + 1)  # 0 is not a valid OMPL seed
+        # OMPL objects live only inside this call: nanobind reports any still alive at exit.
+        space = ob.RealVectorStateSpace(N_ARM)
+        bounds = ob.RealVectorBounds(N_ARM)
+        for i in range(N_ARM):
+            bounds.setLow(i, float(self.lo[i]))
+            bounds.setHigh(i, float(self.hi[i]))
+        space.setBounds(bounds)
+        ss = og.SimpleSetup(space)
+        ss.setStateValidityChecker(self._valid)
+        si = ss.getSpaceInformation()
+        si.setStateValidityCheckingResolution(self.params.check_resolution)
+        planner = og.RRTConnect(si)
+        planner.setRange(self.params.range)
+        ss.setPlanner(planner)
+        start, goal = space.allocState(), space.allocState()
+        for i in range(N_ARM):
+            start[i] = float(q_start[i])
+            goal[i] = float(q_goal[i])
+        ss.setStartAndGoalStates(start, goal)
+        solved = ss.solve(self.params.timeout)
+        if not ss.haveExactSolutionPath():
+            raise PlanningError(
+                f"no collision-free path found in {self.params.timeout} s ({solved})"
+            )
+        ss.simplifySolution()
+        path = ss.getSolutionPath()
+        waypoints = np.array([[s[i] for i in range(N_ARM)] for s in path.getStates()])
+        waypoints[0], waypoints[-1] = q_start, q_goal
+        return PlannedPath(
+            waypoints=waypoints,
+            planning_time=time.perf_counter() - t0,
+            checks=self.checker.checks - checks0,
+        )
+
+
+def plan_motion(
+    planner: Planner,
+    q_start: Vec,
+    q_goal: Vec,
+    trajectory: TrajectoryParams,
+    *,
+    seed: int = 0,
+    width: float = 0.08,
+) -> tuple[PlannedPath, JointTrajectory]:
+    """Plan a path and time-parametrise it with Ruckig."""
+    path = planner.plan(q_start, q_goal, seed=seed, width=width)
+    return path, plan_trajectory(planner.checker.model, path.waypoints, trajectory)

@@ -1,0 +1,50 @@
+"""IK reaches what is reachable, precisely, and says why when it cannot."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from control.ik import IkError, solve_ik
+from control.model import RobotModel
+from control.motion_config import load_motion_config
+from control.transforms import rotation_angle
+
+
+@pytest.fixture(scope="module")
+def model() -> RobotModel:
+    return RobotModel()
+
+
+def test_ik_reaches_100_random_reachable_poses(model) -> None:
+    params = load_motion_config().ik
+    rng = np.random.default_rng(123)
+    margin = 0.15
+    lo, hi = model.q_lower + margin, model.q_upper - margin
+    for _ in range(100):
+        goal = model.fk(rng.uniform(lo, hi))  # reachable by construction
+        q_now = np.clip(model.home_q + rng.normal(0.0, 0.3, 7), lo, hi)
+        sol = solve_ik(model, goal, q_now, params, rng=rng)
+        reached = model.fk(sol.q)
+        assert np.linalg.norm(reached[:3, 3] - goal[:3, 3]) < 1e-4
+        assert rotation_angle(reached[:3, :3].T @ goal[:3, :3]) < 0.01
+        assert model.within_limits(sol.q)
+
+
+def test_ik_prefers_the_solution_nearest_the_current_configuration(model) -> None:
+    params = load_motion_config().ik
+    q_now = model.home_q + np.array([0.1, 0.1, -0.1, 0.1, 0.0, 0.1, 0.1])
+    goal = model.fk(q_now)
+    sol = solve_ik(model, goal, q_now, params)
+    assert np.linalg.norm(sol.q - q_now) < 1e-3
+
+
+def test_an_unreachable_pose_fails_with_a_reason(model) -> None:
+    params = load_motion_config().ik
+    goal = np.eye(4)
+    goal[:3, 3] = [1.5, 0.0, 0.4]
+    with pytest.raises(IkError, match=r"no joint configuration reaches the goal .* mm"):
+        solve_ik(model, goal, model.home_q, params)
+    goal[0, 3] = np.nan
+    with pytest.raises(IkError, match="finite"):
+        solve_ik(model, goal, model.home_q, params)
