@@ -1,0 +1,164 @@
+# Task board TBv2021 (simulated): geometry, mechanisms, tolerances, masses, springs, switches.
+#
+# Units: SI (m, kg, N, Nm, N/m, Nm/rad, s); angles only in keys ending in _deg.
+# Positions are in the board frame B_tb: origin at the CENTRE OF THE TOP FACE, x along the long
+# edge, y along the short edge, z up (the top face's normal). The housing lies below z = 0, so
+# a board at world z = housing.size[2] stands on a table top at z = 0.
+# Loaded by sim.taskboard.load_taskboard_config into sim.taskboard_config.TaskBoardConfig.
+
+housing:
+  size: [0.32, 0.22, 0.04]       # x (long edge), y (short edge), height
+  top_thickness: 0.004           # top plate; also the key guide above the lock cylinder
+  skirt_thickness: 0.005
+  pocket_wall: 0.003             # walls of the box-walled pockets under the holes
+  pocket_floor: 0.003
+  friction: 1.0
+  rgba: [0.22, 0.24, 0.27, 1.0]
+  pocket_rgba: [0.10, 0.10, 0.11, 1.0]
+
+# The printed top face. configs/taskboard.png is mapped exactly onto the top face rectangle:
+#   u (image column, 0 at the left edge) = (x + size_m[0] / 2) / size_m[0] * width_px
+#   v (image row, 0 at the top edge)     = (size_m[1] / 2 - y) / size_m[1] * height_px
+# so u grows with board +x, v grows with board -y and the image centre is the board origin.
+# width_px = size_m[0] * 1000 * px_per_mm, height_px = size_m[1] * 1000 * px_per_mm.
+# Regenerate with `python -m sim.board_texture` after changing the layout.
+image:
+  file: taskboard.png
+  size_m: [0.32, 0.22]           # printed area = the top face (m)
+  px_per_mm: 3.0                 # 960 x 660 px
+  seed: 2021
+  lift: 0.0002                   # printed quads float this far above the plate (z-fighting)
+  emission: 0.25
+  specular: 0.1
+
+# Push buttons: a cap on a slide joint along board z, range [-travel, 0]; a spring of
+# `stiffness` preloaded with `preload` N against the upper limit; the switch closes past
+# switch_travel. Force to reach the switch: preload + stiffness * switch_travel = 4 N; at full
+# travel 5.2 N. So 1 N never moves the cap and 10 N bottoms it out.
+buttons:
+  blue: {xy: [-0.125, 0.070], rgba: [0.10, 0.30, 0.90, 1.0]}   # start
+  red: {xy: [-0.125, 0.015], rgba: [0.85, 0.10, 0.10, 1.0]}    # stop
+  cap_radius: 0.008
+  cap_height: 0.010
+  protrusion: 0.006              # cap top above the top face at rest
+  travel: 0.004
+  switch_travel: 0.0025
+  stiffness: 800.0               # N/m
+  preload: 2.0                   # N at rest
+  damping: 8.0                   # N s/m (about critical with the armature)
+  armature: 0.01                 # kg (reflected inertia of the switch mechanism)
+  mass: 0.005
+  friction: 1.0
+  bezel_radius: 0.012
+
+# The free key (brass-like, ~10 g) rests blade-down in a loose holder slot; its bow stands up
+# for a grasp from above, fingers closing across the bow's thickness (key y).
+key:
+  holder_xy: [-0.125, -0.050]
+  bow_size: [0.020, 0.003, 0.022]      # x width, y thickness, z height
+  blade_size: [0.008, 0.002, 0.022]    # x width, y thickness, z length
+  shoulder_gap: 0.002            # bow bottom above the top face when the tip rests on a floor
+  mass: 0.010
+  friction: [1.0, 0.005, 0.0001]
+  condim: 4
+  holder_clearance: 0.0008       # per side, loose
+  in_holder_tol: 0.003
+  in_holder_tol_deg: 10.0
+  rgba: [0.80, 0.64, 0.25, 1.0]
+
+# The lock: the top plate's square opening is the fixed guide; below it, after rotor_gap, the
+# hinged lock cylinder (about board z, range 0..range_deg, return spring) with a box-walled
+# keyway of slot_clearance per side around the blade. Only a blade that passes the guide and
+# enters the keyway (tip deeper than top_thickness + rotor_gap = 5 mm) can turn the cylinder;
+# the guide opening exceeds the blade's diagonal so a shallow key turns freely.
+keyhole:
+  xy: [-0.055, -0.050]
+  guide_opening: 0.010
+  rotor_gap: 0.001
+  rotor_half_size: 0.0085
+  slot_clearance: 0.0003
+  rotor_mass: 0.02
+  stiffness: 0.05                # Nm/rad: 0.009 Nm at 0 deg, 0.087 Nm at 90 deg
+  preload_deg: 10.0
+  range_deg: 90.0
+  damping: 0.001
+  armature: 0.00001
+  frictionloss: 0.002
+  friction: 0.5
+  switch_angle_deg: 80.0
+  inserted_depth: 0.018          # tip this deep (of 0.020 at the floor) counts as inserted
+  lateral_tol: 0.001
+
+# RJ45-like free plug: body enters a box-walled port open upwards; a boot on top to grasp.
+ethernet:
+  start_xy: [-0.060, 0.065]
+  target_xy: [0.000, 0.065]
+  body_size: [0.0117, 0.014, 0.022]
+  boot_size: [0.010, 0.012, 0.016]
+  mass: 0.020
+  friction: [1.0, 0.005, 0.0001]
+  condim: 4
+  clearance: 0.00025             # per side
+  depth: 0.015
+  seated_depth_tol: 0.001
+  seated_lateral_tol: 0.001
+  rgba: [0.85, 0.88, 0.90, 1.0]
+  boot_rgba: [0.15, 0.45, 0.85, 1.0]
+
+# Two AA cells standing in square holes of a cradle under a hinged lid; two storage holes.
+battery:
+  cell_radius: 0.00725
+  cell_length: 0.0505
+  cell_mass: 0.023
+  friction: [1.0, 0.005, 0.0001]
+  condim: 4
+  cradle_xy: [[0.040, -0.020], [0.040, -0.050]]
+  storage_xy: [[0.110, -0.020], [0.110, -0.070]]
+  hole_clearance: 0.0005         # per side
+  hole_depth: 0.028              # cells stick out 22.5 mm
+  grasp_below_top: 0.009
+  in_hole_depth: 0.020           # presence switch: cell bottom at least this deep
+  in_hole_lateral_tol: 0.002
+  rgba: [0.15, 0.15, 0.15, 1.0]
+  # The lid: hinged along board x at hinge_y, closed at 0 by its limit and gravity, open
+  # past vertical (110 deg) where gravity keeps it. A spring latch holds it closed: its nose
+  # sits under a fixed ledge in front of the lid, so a cell pushed up against the lid cannot
+  # open it. To open: push the tab towards the hinge (+y) by more than `engagement`, then lift.
+  lid:
+    hinge_y: 0.0                 # the lid extends from here towards -y
+    size: [0.040, 0.070, 0.003]
+    gap: 0.0015                  # above the cells' tops when closed
+    mass: 0.030
+    range_deg: 110.0
+    damping: 0.002
+    frictionloss: 0.001
+    open_angle_deg: 60.0
+    knuckle_size: [0.005, 0.006, 0.004]
+    rgba: [0.80, 0.82, 0.85, 1.0]
+    latch:
+      travel: 0.005              # slide towards the hinge
+      stiffness: 100.0           # N/m
+      preload: 0.5               # N towards latched
+      damping: 1.0
+      mass: 0.005
+      slider_size: [0.020, 0.024, 0.0012]  # on the lid's front: x, y (back from the front edge), z
+      tab_size: [0.020, 0.004, 0.018]      # the lift tab (fin): grasp across its y
+      tab_offset: 0.016          # fin centre behind the lid's front edge
+      nose_size: [0.012, 0.003, 0.005]
+      engagement: 0.002          # nose under the ledge, along y
+      ledge_gap: 0.0003
+      ledge_size: [0.016, 0.007, 0.003]
+      post_thickness: 0.003
+      friction: 1.0
+      rgba: [0.95, 0.75, 0.10, 1.0]
+# Constraint softness (MuJoCo solref/solimp) for every collision geom of the board and its
+# objects, and for the mechanisms' joint limits. The parts weigh 5-40 g and MuJoCo scales
+# stiffness by effective mass: with the defaults (0.02 s) a 20 g plug pushed with 5 N sinks
+# millimetres into a rim, and a 2 N button preload lifts the cap 1 mm past its limit.
+solver:
+  contact_solref: [0.004, 1.0]
+  contact_solimp: [0.97, 0.99, 0.0005, 0.5, 2.0]
+  limit_solref: [0.002, 1.0]
+  limit_solimp: [0.99, 0.999, 0.0005, 0.5, 2.0]
+
+min_spacing: 0.05                # between task points of different mechanisms

@@ -1,0 +1,98 @@
+"""The task board's free objects: key, Ethernet plug and two AA cells.
+
+They are top-level bodies with free joints (MuJoCo needs free joints on children of the
+worldbody), placed at their start poses (key in its holder, plug in the start port, cells in
+the cradle) computed from the board's world pose. Collision geoms are in the "object" contact
+group: they touch the housing, the mechanisms, the robot and each other.
+"""
+
+from __future__ import annotations
+
+import math
+
+import mujoco
+import numpy as np
+
+from sim.taskboard_config import TaskBoardConfig
+from sim.taskboard_geoms import box, cylinder, pose_of, quat_z, share_mass, translation
+from sim.taskboard_layout import cell_rest_centre, key_rest_tip, port_floor
+
+GOLD = (0.85, 0.7, 0.2, 1.0)
+
+
+def _free_body(
+    spec: mujoco.MjSpec, name: str, world_T_board: np.ndarray, board_xyz: tuple
+) -> mujoco.MjsBody:
+    pos, quat = pose_of(world_T_board @ translation(board_xyz))
+    body = spec.worldbody.add_body(name=name, pos=pos, quat=quat)
+    body.add_freejoint(name=f"{name}_free")
+    return body
+
+
+def add_key(spec: mujoco.MjSpec, cfg: TaskBoardConfig, world_T_board: np.ndarray) -> None:
+    """The key: a flat blade under a bow; frame at the blade tip, z towards the bow.
+
+    Site ``key_grasp`` at the bow's centre (fingers close along its y, across the bow).
+    """
+    k = cfg.key
+    body = _free_body(spec, "key", world_T_board, key_rest_tip(cfg))
+    bw, bt, bl = k.blade_size
+    ow, ot, oh = k.bow_size
+    fr = k.friction
+    blade = box(body, "key_blade", (0, 0, bl / 2), (bw / 2, bt / 2, bl / 2), "object", k.rgba,
+                friction=fr, condim=k.condim)  # fmt: skip
+    bow = box(body, "key_bow", (0, 0, bl + oh / 2), (ow / 2, ot / 2, oh / 2), "object", k.rgba,
+              friction=fr, condim=k.condim)  # fmt: skip
+    share_mass([blade, bow], k.mass)
+    # a printed ring on both faces of the bow, like a key's hole (visual only)
+    for s in (-1.0, 1.0):
+        ring_quat = [math.cos(math.pi / 4), s * math.sin(math.pi / 4), 0.0, 0.0]
+        cylinder(body, f"key_bow_mark_{'n' if s < 0 else 'p'}",
+                 (0, s * (ot / 2 + 0.0001), bl + 0.7 * oh), 0.003, 0.0001, None,
+                 (0.3, 0.25, 0.1, 1.0), quat=ring_quat)  # fmt: skip
+    body.add_site(name="key_grasp", pos=[0, 0, bl + oh / 2], size=[0.002, 0.002, 0.002])
+
+
+def add_plug(spec: mujoco.MjSpec, cfg: TaskBoardConfig, world_T_board: np.ndarray) -> None:
+    """The plug: a body that enters the port and a boot above it to grasp.
+
+    Frame at the body's bottom centre, z up; site ``plug_grasp`` at the boot's centre (fingers
+    close along its y).
+    """
+    e = cfg.ethernet
+    body = _free_body(spec, "plug", world_T_board, port_floor(cfg, e.start_xy))
+    px, py, pz = e.body_size
+    ux, uy, uz = e.boot_size
+    plug = box(body, "plug_body", (0, 0, pz / 2), (px / 2, py / 2, pz / 2), "object", e.rgba,
+               friction=e.friction, condim=e.condim)  # fmt: skip
+    boot = box(body, "plug_boot", (0, 0, pz + uz / 2), (ux / 2, uy / 2, uz / 2), "object",
+               e.boot_rgba, friction=e.friction, condim=e.condim)  # fmt: skip
+    share_mass([plug, boot], e.mass)
+    # gold contacts on the -y face and the latch on the +y face (visual only)
+    box(body, "plug_contacts", (0, -py / 2 - 0.0001, 0.3 * pz), (0.4 * px, 0.0001, 0.25 * pz),
+        None, GOLD)  # fmt: skip
+    box(body, "plug_latch", (0, py / 2 + 0.0001, 0.6 * pz), (0.25 * px, 0.0001, 0.3 * pz), None,
+        e.boot_rgba)  # fmt: skip
+    body.add_site(name="plug_grasp", pos=[0, 0, pz + uz / 2], size=[0.002, 0.002, 0.002])
+
+
+def add_cells(spec: mujoco.MjSpec, cfg: TaskBoardConfig, world_T_board: np.ndarray) -> None:
+    """Two AA cells standing in the cradle; frame at the cell's centre, z along its axis.
+
+    Site ``battery_<i>_grasp`` lies ``grasp_below_top`` under the top, turned 90 deg about z so
+    that its y (the fingers' closing direction) is board x at the start.
+    """
+    b = cfg.battery
+    r, half = b.cell_radius, b.cell_length / 2
+    for i, xy in enumerate(b.cradle_xy, start=1):
+        name = f"battery_{i}"
+        body = _free_body(spec, name, world_T_board, cell_rest_centre(cfg, xy))
+        cell = cylinder(body, name, (0, 0, 0), r, half, "object", b.rgba, friction=b.friction,
+                        condim=b.condim)  # fmt: skip
+        cell.mass = b.cell_mass
+        cylinder(body, f"{name}_wrap", (0, 0, 0.25 * half), r + 0.0001, 0.6 * half, None,
+                 (0.9, 0.55, 0.1, 1.0))  # fmt: skip
+        cylinder(body, f"{name}_terminal", (0, 0, half + 0.0004), 0.0026, 0.0004, None,
+                 (0.75, 0.75, 0.78, 1.0))  # fmt: skip
+        body.add_site(name=f"{name}_grasp", pos=[0, 0, half - b.grasp_below_top],
+                      quat=quat_z(math.pi / 2), size=[0.002, 0.002, 0.002])  # fmt: skip

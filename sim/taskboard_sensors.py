@@ -1,0 +1,154 @@
+"""The board's switches, read from physics state only (joint positions and object poses).
+
+``TaskBoardSensors.read`` is called by the judge at 1 kHz, so it works on qpos directly (no
+mj_kinematics, no xpos lag of one step): free-joint coordinates give each object's pose, and
+the board is static, so its pose and every hole are resolved once in ``__init__``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from sim.taskboard_config import TaskBoardConfig
+from sim.taskboard_layout import cell_rest_centre, key_rest_tip, port_floor
+
+FREE_BODIES = ("key", "plug", "battery_1", "battery_2")
+
+
+@dataclass(frozen=True)
+class BoardSwitches:
+    """One reading of the board's switches and the raw values behind them.
+
+    Attributes:
+        button_blue, button_red: switch closed (cap travel past the threshold).
+        key_switch: lock cylinder turned to at least ``switch_angle_deg``.
+        key_in_holder: key in its start state (resting in the holder).
+        key_inserted: key tip at least ``inserted_depth`` deep in the keyhole, on its axis.
+        plug_in_start, plug_in_target: plug seated in that port.
+        battery_in_cradle: cell 1, cell 2 in either cradle hole.
+        battery_in_storage: cell 1, cell 2 in either storage hole.
+        lid_open: lid angle at least ``open_angle_deg``.
+        button_blue_travel_m, button_red_travel_m: cap travel below rest (m).
+        key_angle_rad: lock cylinder angle (rad).
+        lid_angle_rad: lid angle (rad).
+        key_depth_m: depth of the key's tip below the top face at the keyhole (m; negative
+            above it).
+    """
+
+    button_blue: bool
+    button_red: bool
+    key_switch: bool
+    key_in_holder: bool
+    key_inserted: bool
+    plug_in_start: bool
+    plug_in_target: bool
+    battery_in_cradle: tuple[bool, bool]
+    battery_in_storage: tuple[bool, bool]
+    lid_open: bool
+    button_blue_travel_m: float
+    button_red_travel_m: float
+    key_angle_rad: float
+    lid_angle_rad: float
+    key_depth_m: float
+
+
+class TaskBoardSensors:
+    """Reads ``BoardSwitches`` from an MjData of a model built with ``add_taskboard``.
+
+    Args:
+        model: the compiled scene.
+        cfg: the board configuration it was built from.
+    """
+
+    def __init__(self, model: mujoco.MjModel, cfg: TaskBoardConfig) -> None:
+        def qadr(joint: str) -> int:
+            return int(model.jnt_qposadr[model.joint(joint).id])
+
+        self._blue, self._red = qadr("button_blue"), qadr("button_red")
+        self._cyl, self._lid = qadr("key_cylinder"), qadr("battery_lid")
+        free = [qadr(f"{b}_free") for b in FREE_BODIES]
+        self._pos_idx = np.array([[a, a + 1, a + 2] for a in free]).ravel()
+        self._key_quat = free[0] + 3
+        data = mujoco.MjData(model)
+        mujoco.mj_kinematics(model, data)
+        board = model.body("board").id
+        self._origin = data.xpos[board].copy()
+        self._rot = data.xmat[board].reshape(3, 3).copy()  # world_R_board
+        self._bx = tuple(float(v) for v in self._rot[:, 0])
+        self._bz = tuple(float(v) for v in self._rot[:, 2])
+        self._cfg = cfg
+        self._button_thr = cfg.buttons.switch_travel
+        self._key_thr = math.radians(cfg.keyhole.switch_angle_deg)
+        self._lid_thr = math.radians(cfg.battery.lid.open_angle_deg)
+        self._holder = key_rest_tip(cfg)
+        self._cos_holder = math.cos(math.radians(cfg.key.in_holder_tol_deg))
+        self._ports = (
+            port_floor(cfg, cfg.ethernet.start_xy),
+            port_floor(cfg, cfg.ethernet.target_xy),
+        )
+        bat = cfg.battery
+        self._cradle = tuple(cell_rest_centre(cfg, xy)[:2] for xy in bat.cradle_xy)
+        self._storage = tuple(cell_rest_centre(cfg, xy)[:2] for xy in bat.storage_xy)
+        self._cell_bottom_max = -bat.in_hole_depth + bat.cell_length / 2  # centre z threshold
+
+    def positions(self, data: mujoco.MjData) -> np.ndarray:
+        """Positions (m, board frame) of key tip, plug bottom, cell 1 and cell 2 centres, 4x3."""
+        p = data.qpos[self._pos_idx].reshape(4, 3)
+        return (p - self._origin) @ self._rot
+
+    def read(self, data: mujoco.MjData) -> BoardSwitches:
+        """The switches now (from ``data.qpos``)."""
+        q = data.qpos
+        blue, red = -float(q[self._blue]), -float(q[self._red])
+        cyl, lid = float(q[self._cyl]), float(q[self._lid])
+        (key, plug, c1, c2) = self.positions(data).tolist()
+        cfg = self._cfg
+        kd = -key[2]
+        kx, ky = cfg.keyhole.xy
+        inserted = kd >= cfg.keyhole.inserted_depth and (
+            math.hypot(key[0] - kx, key[1] - ky) <= cfg.keyhole.lateral_tol
+        )
+        return BoardSwitches(
+            button_blue=blue >= self._button_thr,
+            button_red=red >= self._button_thr,
+            key_switch=cyl >= self._key_thr,
+            key_in_holder=self._key_in_holder(q, key),
+            key_inserted=inserted,
+            plug_in_start=self._seated(plug, self._ports[0]),
+            plug_in_target=self._seated(plug, self._ports[1]),
+            battery_in_cradle=(self._in_hole(c1, self._cradle), self._in_hole(c2, self._cradle)),
+            battery_in_storage=(self._in_hole(c1, self._storage), self._in_hole(c2, self._storage)),
+            lid_open=lid >= self._lid_thr,
+            button_blue_travel_m=blue,
+            button_red_travel_m=red,
+            key_angle_rad=cyl,
+            lid_angle_rad=lid,
+            key_depth_m=kd,
+        )
+
+    def _key_in_holder(self, q: np.ndarray, tip: list[float]) -> bool:
+        if math.dist(tip, self._holder) > self._cfg.key.in_holder_tol:
+            return False
+        w, x, y, z = (float(v) for v in q[self._key_quat : self._key_quat + 4])
+        key_x = (1 - 2 * (y * y + z * z), 2 * (x * y + w * z), 2 * (x * z - w * y))
+        key_z = (2 * (x * z + w * y), 2 * (y * z - w * x), 1 - 2 * (x * x + y * y))
+        up = sum(a * b for a, b in zip(key_z, self._bz, strict=True))
+        along = abs(sum(a * b for a, b in zip(key_x, self._bx, strict=True)))
+        return up >= self._cos_holder and along >= self._cos_holder
+
+    def _seated(self, p: list[float], floor: tuple[float, float, float]) -> bool:
+        e = self._cfg.ethernet
+        return (
+            math.hypot(p[0] - floor[0], p[1] - floor[1]) <= e.seated_lateral_tol
+            and abs(p[2] - floor[2]) <= e.seated_depth_tol
+        )
+
+    def _in_hole(self, c: list[float], holes: tuple[tuple[float, float], ...]) -> bool:
+        if c[2] > self._cell_bottom_max:
+            return False
+        tol = self._cfg.battery.in_hole_lateral_tol
+        return any(math.hypot(c[0] - hx, c[1] - hy) <= tol for hx, hy in holes)
