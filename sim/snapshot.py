@@ -17,12 +17,12 @@ SNAPSHOT_SIZE = (1280, 960)  # px, width x height
 
 
 def overview_camera(world: World) -> mujoco.MjvCamera:
-    """A fixed free camera looking at the board from the front left, above the table."""
+    """A fixed free camera looking at the robot and the board from the front right."""
     cam = mujoco.MjvCamera()
     cam.type = mujoco.mjtCamera.mjCAMERA_FREE
-    cam.lookat[:] = 0.5 * world.base_T_board[:3, 3] + np.array([0.15, 0.0, 0.1])
-    cam.distance = 1.45
-    cam.azimuth = 200.0
+    cam.lookat[:] = 0.55 * world.base_T_board[:3, 3] + np.array([0.0, 0.0, 0.12])
+    cam.distance = 1.15
+    cam.azimuth = 150.0
     cam.elevation = -32.0
     return cam
 
