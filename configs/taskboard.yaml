@@ -68,9 +68,9 @@ key:
 
 # The lock: the top plate's square opening is the fixed guide; below it, after rotor_gap, the
 # hinged lock cylinder (about board z, range 0..range_deg, return spring) with a box-walled
-# keyway of slot_clearance per side around the blade. Only a blade that passes the guide and
-# enters the keyway (tip deeper than top_thickness + rotor_gap = 5 mm) can turn the cylinder;
-# the guide opening exceeds the blade's diagonal so a shallow key turns freely.
+# keyway of slot_clearance per side around the blade (its top 5 mm below the top face). The
+# guide opening exceeds the blade's diagonal, so a key not in the keyway turns freely; a
+# tumbler pin locks the cylinder until the tip is nearly at the keyway's floor.
 keyhole:
   xy: [-0.055, -0.050]
   guide_opening: 0.010
@@ -84,10 +84,22 @@ keyhole:
   damping: 0.001
   armature: 0.00001
   frictionloss: 0.002
-  friction: 0.5
+  friction: 0.2                  # keyway walls, lubricated brass; with priority over the key's
   switch_angle_deg: 80.0
-  inserted_depth: 0.018          # tip this deep (of 0.020 at the floor) counts as inserted
+  inserted_depth: 0.0175         # tip on the tumbler (which rests 2 mm above the floor)
   lateral_tol: 0.001
+  # The tumbler: a spring pin standing 2 mm up from the keyway floor; its bolt under the
+  # cylinder rests against a fixed stop, so the cylinder turns only once the key's tip has
+  # pushed the pin down by more than bolt_overlap (tip deeper than 19 mm of 20).
+  tumbler_size: [0.002, 0.0012, 0.002]
+  tumbler_stiffness: 100.0       # N/m
+  tumbler_preload: 0.3           # N
+  tumbler_damping: 0.5
+  tumbler_mass: 0.002
+  bolt_size: [0.007, 0.003, 0.002]
+  bolt_gap: 0.0005
+  bolt_overlap: 0.001
+  stop_clearance: 0.0002
 
 # RJ45-like free plug: body enters a box-walled port open upwards; a boot on top to grasp.
 ethernet:
@@ -154,10 +166,13 @@ battery:
 # Constraint softness (MuJoCo solref/solimp) for every collision geom of the board and its
 # objects, and for the mechanisms' joint limits. The parts weigh 5-40 g and MuJoCo scales
 # stiffness by effective mass: with the defaults (0.02 s) a 20 g plug pushed with 5 N sinks
-# millimetres into a rim, and a 2 N button preload lifts the cap 1 mm past its limit.
+# millimetres into a rim, and a 2 N button preload lifts the cap 1 mm past its limit. With
+# these (time constant 2 ms = 2 steps), a key pushed with 40 N onto the keyway's rim 0.6 mm
+# off sinks < 0.1 mm, and a cell pulled with 80 N against the latched lid rises < 2.2 mm.
+# MuJoCo mixes solref/solimp of two touching geoms (solmix), so fingertip pads keep theirs.
 solver:
-  contact_solref: [0.004, 1.0]
-  contact_solimp: [0.97, 0.99, 0.0005, 0.5, 2.0]
+  contact_solref: [0.002, 1.0]
+  contact_solimp: [0.99, 0.995, 0.0005, 0.5, 2.0]
   limit_solref: [0.002, 1.0]
   limit_solimp: [0.99, 0.999, 0.0005, 0.5, 2.0]
 

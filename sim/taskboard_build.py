@@ -21,6 +21,7 @@ MECHANISM_JOINTS = (
     "key_cylinder",
     "battery_lid",
     "battery_lid_latch",
+    "key_tumbler",
 )
 SITE_SIZE = [0.002, 0.002, 0.002]
 

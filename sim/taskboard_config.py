@@ -202,10 +202,27 @@ class KeyholeConfig:
         damping: Nm s/rad.
         armature: kg m^2.
         frictionloss: dry friction of the cylinder (Nm).
-        friction: sliding friction of the keyway walls.
+        friction: sliding friction of the keyway walls; it, not the key's, rules their
+            contacts (geom priority), so a key pressed on the cylinder's face slips over it.
         switch_angle_deg: the key switch closes at this angle (deg).
         inserted_depth: tip depth below the top face that counts as inserted (m).
         lateral_tol: largest tip offset from the keyhole axis that counts as inserted (m).
+        tumbler_size: the tumbler pin's head in the keyway: x, y, z = its height above the
+            keyway floor at rest, which is also its travel (m).
+        tumbler_stiffness: N/m.
+        tumbler_preload: spring force at rest, upwards (N).
+        tumbler_damping: N s/m.
+        tumbler_mass: kg.
+        bolt_size: the pin's bolt under the cylinder: radial length from the axis, width,
+            height (m).
+        bolt_gap: between the cylinder's bottom and the bolt's top at rest (m).
+        bolt_overlap: how far the resting bolt reaches above the fixed stop's underside (m);
+            the key tip must push the pin further down than this to free the cylinder.
+        stop_clearance: between the resting bolt and the stop's face, across the bolt (m).
+
+    The tumbler is a real lock's pin stack in one part: until the key's tip pushes it down,
+    its bolt sits against a fixed stop of the housing and the cylinder cannot turn; while
+    turned, the stop's underside keeps it down.
     """
 
     xy: XY = field(metadata=ONBOARD)
@@ -224,10 +241,23 @@ class KeyholeConfig:
     switch_angle_deg: float = field(metadata=POS)
     inserted_depth: float = field(metadata=POS)
     lateral_tol: float = field(metadata=POS)
+    tumbler_size: Size3 = field(metadata=POS)
+    tumbler_stiffness: float = field(metadata=POS)
+    tumbler_preload: float = field(metadata=NONNEG)
+    tumbler_damping: float = field(metadata=NONNEG)
+    tumbler_mass: float = field(metadata=POS)
+    bolt_size: Size3 = field(metadata=POS)
+    bolt_gap: float = field(metadata=POS)
+    bolt_overlap: float = field(metadata=POS)
+    stop_clearance: float = field(metadata=POS)
 
     def __post_init__(self) -> None:
         if not self.switch_angle_deg < self.range_deg:
             raise ValueError("keyhole.switch_angle_deg must be less than keyhole.range_deg")
+        if not self.bolt_overlap + 0.0002 <= self.tumbler_size[2]:
+            raise ValueError(
+                "keyhole.tumbler_size[2] (the pin's travel) must exceed bolt_overlap by 0.2 mm"
+            )
         if not self.rotor_half_size >= self.guide_opening / math.sqrt(2.0):
             raise ValueError(
                 "keyhole.rotor_half_size must be >= guide_opening / sqrt(2): the turned "

@@ -121,7 +121,84 @@ def add_lock(spec: mujoco.MjSpec, board: mujoco.MjsBody, cfg: TaskBoardConfig) -
         )
     )
     share_mass(geoms, kh.rotor_mass)
+    for geom in geoms:  # a lubricated lock: its friction, not the key's, rules their contacts
+        geom.priority = 1
+    _add_tumbler(body, board, cfg)
     return body
+
+
+def _add_tumbler(
+    cylinder_body: mujoco.MjsBody, board: mujoco.MjsBody, cfg: TaskBoardConfig
+) -> None:
+    """The tumbler pin (slide along z in the cylinder) and the fixed stop its bolt rests on.
+
+    The pin's head stands in the keyway on its floor; its bolt, under the cylinder along the
+    cylinder's +x, sits against the -y face of a static stop, so the cylinder cannot turn
+    (+angle moves the bolt towards +y). A key tip pushing the head down by more than
+    ``bolt_overlap`` takes the bolt under the stop, whose underside then keeps it down while
+    the cylinder is turned. Pin geoms are in the "object" contact group because they must
+    touch the key and the housing's stop, and mechanisms never touch static parts; the pin
+    is a grandchild of the board, so the parent-child filter does not hide the stop.
+    """
+    kh = cfg.keyhole
+    floor = -cfg.key.depth
+    fth = cfg.housing.pocket_floor
+    hx, hy, hz = kh.tumbler_size
+    length, width, height = kh.bolt_size
+    pin = cylinder_body.add_body(name="key_tumbler", pos=[0.0, 0.0, floor])
+    pin.add_joint(
+        name="key_tumbler",
+        type=mujoco.mjtJoint.mjJNT_SLIDE,
+        axis=[0.0, 0.0, 1.0],
+        range=[-hz, 0.0],
+        limited=mujoco.mjtLimited.mjLIMITED_TRUE,
+        stiffness=kh.tumbler_stiffness,
+        springref=kh.tumbler_preload / kh.tumbler_stiffness,
+        damping=kh.tumbler_damping,
+    )
+    bolt_top = -fth - kh.bolt_gap  # pin frame
+    head = box(
+        pin,
+        "key_tumbler_head",
+        (0.0, 0.0, hz / 2),
+        (hx / 2, hy / 2, hz / 2),
+        "object",
+        METAL,
+        friction=kh.friction,
+    )
+    bolt = box(
+        pin,
+        "key_tumbler_bolt",
+        (length / 2, 0.0, bolt_top - height / 2),
+        (length / 2, width / 2, height / 2),
+        "object",
+        METAL,
+        friction=kh.friction,
+    )
+    box(  # visual stem through the cylinder's floor
+        pin,
+        "key_tumbler_stem",
+        (0.0, 0.0, (bolt_top - height + hz) / 2),
+        (hx / 2, hy / 2, (hz - bolt_top + height) / 2),
+        None,
+        METAL,
+    )
+    share_mass([head, bolt], kh.tumbler_mass)
+    # the stop, in board coordinates: a quarter-annulus-covering box beside the resting bolt
+    x, y = kh.xy
+    under = floor + bolt_top - kh.bolt_overlap  # the stop's underside (board z)
+    y0 = width / 2 + kh.stop_clearance
+    y1 = length + 0.001
+    x0, x1 = -width / 2 - 0.001, length + 0.001
+    box(
+        board,
+        "key_tumbler_stop",
+        (x + (x0 + x1) / 2, y + (y0 + y1) / 2, under + 0.001),
+        ((x1 - x0) / 2, (y1 - y0) / 2, 0.001),
+        "static",
+        METAL,
+        friction=kh.friction,
+    )
 
 
 def add_lid(spec: mujoco.MjSpec, board: mujoco.MjsBody, cfg: TaskBoardConfig) -> mujoco.MjsBody:

@@ -268,16 +268,18 @@ def test_key_offset_beyond_the_clearance_does_not_insert(
     assert not r.key_inserted
     stop = scene.cfg.housing.top_thickness + scene.cfg.keyhole.rotor_gap  # cylinder's top
     assert r.key_depth_m < stop + 3e-4
-    hand.turn(90.0, 0.4)
-    assert not scene.sensors.read(data).key_switch
+    hand.turn(90.0, 0.4)  # pressed on the cylinder's face: the tumbler keeps it locked
+    r = scene.sensors.read(data)
+    assert not r.key_switch and r.key_angle_rad < math.radians(8.0)
 
 
 def test_key_not_inserted_deep_enough_turns_without_the_cylinder(
     scene: Scene, data: mujoco.MjData
 ) -> None:
+    """A tip inside the guide only: the key turns freely, the cylinder stays at 0."""
     hand = _key_over_keyhole(scene, data)
     kx, ky = scene.cfg.keyhole.xy
-    shallow = scene.cfg.housing.top_thickness - 0.0005  # tip inside the guide only
+    shallow = scene.cfg.housing.top_thickness - 0.0005
     hand.move(scene.board((kx, ky, -shallow)), 0.3)
     peak = 0.0
     for _ in range(10):
@@ -289,6 +291,20 @@ def test_key_not_inserted_deep_enough_turns_without_the_cylinder(
     key_x = data.xmat[scene.model.body("key").id].reshape(3, 3)[:, 0]
     board_y = scene.world_T_board[:3, 1]
     assert abs(float(key_x @ board_y)) > math.cos(math.radians(5.0))  # the key did turn 90
+
+
+def test_key_in_the_keyway_short_of_the_tumbler_cannot_turn_the_cylinder(
+    scene: Scene, data: mujoco.MjData
+) -> None:
+    """Blade in the keyway but 4 mm short of the floor: the tumbler keeps the cylinder locked."""
+    hand = _key_over_keyhole(scene, data)
+    kx, ky = scene.cfg.keyhole.xy
+    short = scene.cfg.key.depth - 0.004
+    hand.move(scene.board((kx, ky, -short)), 0.5)
+    assert scene.sensors.read(data).key_depth_m == pytest.approx(short, abs=3e-4)
+    hand.turn(100.0, 0.5)
+    r = scene.sensors.read(data)
+    assert not r.key_switch and r.key_angle_rad < math.radians(8.0)  # the lock's play, 0.6 Nm
 
 
 # --- Ethernet -----------------------------------------------------------------------------
