@@ -73,11 +73,13 @@ class Hole:
         rect: the opening (m).
         depth: depth of the box-walled pocket below it (m), or None where a moving part
             (the lock cylinder) closes it instead of a fixed pocket.
+        key: the YAML key that places it, for error messages.
     """
 
     name: str
     rect: Rect
     depth: float | None
+    key: str = ""
 
 
 def holes(cfg: TaskBoardConfig) -> list[Hole]:
@@ -86,17 +88,30 @@ def holes(cfg: TaskBoardConfig) -> list[Hole]:
     bw, bt, _ = key.blade_size
     c = key.holder_clearance
     out = [
-        Hole("key_holder", Rect.centred(*key.holder_xy, bw + 2 * c, bt + 2 * c), key.depth),
-        Hole("keyhole", Rect.centred(*kh.xy, kh.guide_opening, kh.guide_opening), None),
+        Hole(
+            "key_holder",
+            Rect.centred(*key.holder_xy, bw + 2 * c, bt + 2 * c),
+            key.depth,
+            "key.holder_xy",
+        ),
+        Hole(
+            "keyhole", Rect.centred(*kh.xy, kh.guide_opening, kh.guide_opening), None, "keyhole.xy"
+        ),
     ]
     px, py = eth.body_size[0] + 2 * eth.clearance, eth.body_size[1] + 2 * eth.clearance
-    out.append(Hole("plug_start", Rect.centred(*eth.start_xy, px, py), eth.depth))
-    out.append(Hole("plug_target", Rect.centred(*eth.target_xy, px, py), eth.depth))
+    out.append(
+        Hole("plug_start", Rect.centred(*eth.start_xy, px, py), eth.depth, "ethernet.start_xy")
+    )
+    out.append(
+        Hole("plug_target", Rect.centred(*eth.target_xy, px, py), eth.depth, "ethernet.target_xy")
+    )
     side = 2 * (bat.cell_radius + bat.hole_clearance)
     for i, xy in enumerate(bat.cradle_xy, start=1):
-        out.append(Hole(f"cradle_{i}", Rect.centred(*xy, side, side), bat.hole_depth))
+        rect = Rect.centred(*xy, side, side)
+        out.append(Hole(f"cradle_{i}", rect, bat.hole_depth, f"battery.cradle_xy[{i - 1}]"))
     for i, xy in enumerate(bat.storage_xy, start=1):
-        out.append(Hole(f"storage_{i}", Rect.centred(*xy, side, side), bat.hole_depth))
+        rect = Rect.centred(*xy, side, side)
+        out.append(Hole(f"storage_{i}", rect, bat.hole_depth, f"battery.storage_xy[{i - 1}]"))
     return out
 
 
@@ -179,15 +194,15 @@ def check_layout(cfg: TaskBoardConfig) -> list[tuple[str, str]]:
     for hole in all_holes:
         walled = hole.rect.grown(h.pocket_wall)
         if not walled.inside(inner):
-            problems.append((hole.name, "hole and its walls must lie inside the board"))
+            problems.append((hole.key, "hole and its walls must lie inside the board"))
         if hole.depth is not None and hole.depth + h.pocket_floor > h.size[2] - 1e-9:
-            problems.append((hole.name, "pocket deeper than the housing"))
+            problems.append((hole.key, "pocket deeper than the housing"))
     for a, b in combinations(all_holes, 2):
         if a.rect.grown(h.pocket_wall).overlaps(b.rect.grown(h.pocket_wall)):
-            problems.append((b.name, f"hole overlaps the hole of {a.name}"))
+            problems.append((b.key, f"hole overlaps the hole at {a.key}"))
     rotor = cfg.keyhole.rotor_half_size * math.sqrt(2.0)
     if cfg.key.depth + h.pocket_floor > h.size[2] or rotor > 0.5 * h.size[1]:
-        problems.append(("keyhole", "lock cylinder does not fit the housing"))
+        problems.append(("keyhole.rotor_half_size", "lock cylinder does not fit the housing"))
     groups = task_groups(cfg)
     for (ga, pa), (gb, pb) in combinations(groups.items(), 2):
         d = min(math.dist(p, q) for p in pa for q in pb)

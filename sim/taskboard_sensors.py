@@ -80,7 +80,6 @@ class TaskBoardSensors:
         self._rot = data.xmat[board].reshape(3, 3).copy()  # world_R_board
         self._bx = tuple(float(v) for v in self._rot[:, 0])
         self._bz = tuple(float(v) for v in self._rot[:, 2])
-        self._cfg = cfg
         self._button_thr = cfg.buttons.switch_travel
         self._key_thr = math.radians(cfg.keyhole.switch_angle_deg)
         self._lid_thr = math.radians(cfg.battery.lid.open_angle_deg)
@@ -94,6 +93,13 @@ class TaskBoardSensors:
         self._cradle = tuple(cell_rest_centre(cfg, xy)[:2] for xy in bat.cradle_xy)
         self._storage = tuple(cell_rest_centre(cfg, xy)[:2] for xy in bat.storage_xy)
         self._cell_bottom_max = -bat.in_hole_depth + bat.cell_length / 2  # centre z threshold
+        self._hole_tol = bat.in_hole_lateral_tol
+        self._keyhole = cfg.keyhole.xy
+        self._inserted_depth = cfg.keyhole.inserted_depth
+        self._keyhole_tol = cfg.keyhole.lateral_tol
+        self._holder_tol = cfg.key.in_holder_tol
+        self._seat_lateral = cfg.ethernet.seated_lateral_tol
+        self._seat_depth = cfg.ethernet.seated_depth_tol
 
     def positions(self, data: mujoco.MjData) -> np.ndarray:
         """Positions (m, board frame) of key tip, plug bottom, cell 1 and cell 2 centres, 4x3."""
@@ -106,11 +112,10 @@ class TaskBoardSensors:
         blue, red = -float(q[self._blue]), -float(q[self._red])
         cyl, lid = float(q[self._cyl]), float(q[self._lid])
         (key, plug, c1, c2) = self.positions(data).tolist()
-        cfg = self._cfg
         kd = -key[2]
-        kx, ky = cfg.keyhole.xy
-        inserted = kd >= cfg.keyhole.inserted_depth and (
-            math.hypot(key[0] - kx, key[1] - ky) <= cfg.keyhole.lateral_tol
+        kx, ky = self._keyhole
+        inserted = kd >= self._inserted_depth and (
+            math.hypot(key[0] - kx, key[1] - ky) <= self._keyhole_tol
         )
         return BoardSwitches(
             button_blue=blue >= self._button_thr,
@@ -131,9 +136,9 @@ class TaskBoardSensors:
         )
 
     def _key_in_holder(self, q: np.ndarray, tip: list[float]) -> bool:
-        if math.dist(tip, self._holder) > self._cfg.key.in_holder_tol:
+        if math.dist(tip, self._holder) > self._holder_tol:
             return False
-        w, x, y, z = (float(v) for v in q[self._key_quat : self._key_quat + 4])
+        w, x, y, z = q[self._key_quat : self._key_quat + 4].tolist()
         key_x = (1 - 2 * (y * y + z * z), 2 * (x * y + w * z), 2 * (x * z - w * y))
         key_z = (2 * (x * z + w * y), 2 * (y * z - w * x), 1 - 2 * (x * x + y * y))
         up = sum(a * b for a, b in zip(key_z, self._bz, strict=True))
@@ -141,14 +146,13 @@ class TaskBoardSensors:
         return up >= self._cos_holder and along >= self._cos_holder
 
     def _seated(self, p: list[float], floor: tuple[float, float, float]) -> bool:
-        e = self._cfg.ethernet
         return (
-            math.hypot(p[0] - floor[0], p[1] - floor[1]) <= e.seated_lateral_tol
-            and abs(p[2] - floor[2]) <= e.seated_depth_tol
+            abs(p[2] - floor[2]) <= self._seat_depth
+            and math.hypot(p[0] - floor[0], p[1] - floor[1]) <= self._seat_lateral
         )
 
     def _in_hole(self, c: list[float], holes: tuple[tuple[float, float], ...]) -> bool:
         if c[2] > self._cell_bottom_max:
             return False
-        tol = self._cfg.battery.in_hole_lateral_tol
+        tol = self._hole_tol
         return any(math.hypot(c[0] - hx, c[1] - hy) <= tol for hx, hy in holes)

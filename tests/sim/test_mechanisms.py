@@ -433,7 +433,7 @@ def test_overlapping_mechanisms_are_rejected(tmp_path: Path) -> None:
     bad.write_text(text.replace("target_xy: [0.000, 0.065]", "target_xy: [-0.050, 0.065]"))
     with pytest.raises(ConfigError) as info:
         load_taskboard_config(bad)
-    assert str(bad) in str(info.value) and "plug_target" in str(info.value)
+    assert str(info.value).startswith(f"{bad}: ethernet.target_xy: hole overlaps the hole at")
 
 
 def test_every_contract_name_exists(scene: Scene) -> None:
