@@ -1,0 +1,108 @@
+"""Straight-line hand motions under Cartesian impedance: approach, retreat, small moves.
+
+The set point moves from the start pose to the goal along a jerk-limited profile (Ruckig, one
+DoF on the path parameter), position on the straight line and orientation by the geodesic
+(Pinocchio exp/log). Being an impedance, a motion that meets an obstacle pushes with a bounded
+force instead of fighting it: tau = g + eta + J^T (K e + D (v_ref - v)) + nullspace term.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pinocchio as pin
+from numpy.typing import NDArray
+from ruckig import InputParameter, Result, Ruckig, Trajectory
+
+from control.interfaces import RobotState
+from control.model import RobotModel
+from control.saturation import TorqueLimiter, check_state, solve
+
+Vec = NDArray[np.float64]
+Mat = NDArray[np.float64]
+
+
+class CartesianLineController:
+    """Moves the hand from where it is at start to ``base_T_goal``; a `Controller`.
+
+    Args:
+        model: the robot model.
+        base_T_goal: target hand pose.
+        speed: peak speed along the line, m/s (rotation scaled to the same duration).
+        stiffness: translational N/m and rotational Nm/rad.
+        previous_user_torque: gravity-free torque of the controller this one replaces, Nm.
+    """
+
+    def __init__(
+        self,
+        model: RobotModel,
+        base_T_goal: Mat,
+        speed: float = 0.05,
+        stiffness: tuple[float, float] = (2000.0, 120.0),
+        previous_user_torque: Vec | None = None,
+        dt: float = 0.001,
+    ) -> None:
+        self.model = model
+        self.goal = np.asarray(base_T_goal, dtype=float)
+        self.speed = speed
+        self.K = np.array([stiffness[0]] * 3 + [stiffness[1]] * 3)
+        self.dt = dt
+        self.limiter = TorqueLimiter(
+            model.tau_max, model.arm.torque_rate_limit, dt, previous_user_torque
+        )
+        self.started = False
+        self.t = 0.0
+        self.duration = 0.0
+        self.error = np.zeros(6)
+
+    @property
+    def done(self) -> bool:
+        return self.started and self.t >= self.duration
+
+    def _start(self, state: RobotState, p: Vec, R: Mat) -> None:
+        self.p0, self.R0 = p.copy(), R.copy()
+        self.dp = self.goal[:3, 3] - p
+        self.w = pin.log3(R.T @ self.goal[:3, :3])  # rotation vector in the start hand frame
+        length = float(np.linalg.norm(self.dp))
+        angle = float(np.linalg.norm(self.w))
+        # path parameter s in [0, 1]: translation at `speed`, rotation at most 0.5 rad/s
+        v = min(self.speed / max(length, 1e-9), 0.5 / max(angle, 1e-9), 5.0)
+        inp = InputParameter(1)
+        inp.current_position, inp.target_position = [0.0], [1.0]
+        inp.max_velocity, inp.max_acceleration, inp.max_jerk = [v], [4.0 * v], [40.0 * v]
+        self._profile = Trajectory(1)
+        if Ruckig(1).calculate(inp, self._profile) not in (Result.Working, Result.Finished):
+            raise ValueError("no profile for the line")
+        self.duration = self._profile.duration
+        M = self.model.mass_matrix(state.q, state.gripper_width)
+        dyn = self.model.dynamics(state.q, state.dq, state.gripper_width)
+        Lambda = np.linalg.inv(dyn.J @ np.linalg.solve(M, dyn.J.T))
+        self.D = 2.0 * np.sqrt(self.K * np.abs(np.diag(Lambda)))
+        self.posture = state.q.copy()
+        self.t0 = state.t
+        self.started = True
+
+    def compute(self, state: RobotState) -> Vec:
+        check_state(state)
+        dyn = self.model.dynamics(state.q, state.dq, state.gripper_width)
+        if not self.started:
+            self._start(state, dyn.p, dyn.R)
+        self.t = state.t - self.t0
+        s, ds, _ = self._profile.at_time(min(self.t, self.duration))
+        s, ds = s[0], (ds[0] if self.t < self.duration else 0.0)
+        p_ref = self.p0 + s * self.dp
+        R_ref = self.R0 @ pin.exp3(s * self.w)
+        v_ref = np.concatenate((ds * self.dp, self.R0 @ (ds * self.w)))
+        e = np.concatenate((p_ref - dyn.p, dyn.R @ pin.log3(dyn.R.T @ R_ref)))
+        self.error = e
+        J = dyn.J
+        F = self.K * e + self.D * (v_ref - J @ state.dq)
+        X = solve(J @ J.T + 1e-6 * np.eye(6), J)
+        tau_null = 10.0 * (self.posture - state.q) - 2.0 * state.dq
+        tau_user = dyn.eta + J.T @ (F - X @ tau_null) + tau_null
+        return self.limiter(tau_user, dyn.g)
+
+    def position_error(self) -> float:
+        """Distance of the hand from the current set point, m."""
+        return float(math.sqrt(self.error[0] ** 2 + self.error[1] ** 2 + self.error[2] ** 2))

@@ -1,0 +1,177 @@
+"""The situated skill: a py_trees behaviour with declared parameters and ports, pre- and
+postconditions that give a reason (cognizant failure), a timeout, and a record for the report.
+
+Life of a skill tick by tick (never blocking):
+``initialise`` checks the precondition and calls ``start`` (which starts a controller or a
+gripper command); each ``update`` checks the timeout and calls ``step``, which watches progress
+and returns RUNNING, SUCCESS or FAILURE; on SUCCESS the postcondition is checked; ``terminate``
+records the outcome. Subclasses override ``precondition``, ``start``, ``step``,
+``postcondition`` and, if they must clean up, ``finish``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field
+from typing import Any, ClassVar
+
+import numpy as np
+import py_trees
+from py_trees.common import Status
+from py_trees.ports import PortsMixin
+
+from configs.errors import RgcError
+from configs.schema import bounds, build
+from skills.context import SkillContext, SkillRecord
+
+
+@dataclass(frozen=True)
+class SkillParams:
+    """Parameters every skill has. Subclasses' Params dataclasses extend this one."""
+
+    timeout_s: float = field(default=30.0, metadata=bounds(lo=0.0, open_lo=True))
+
+
+class SkillFailure(RgcError):
+    """Raised inside a skill's hooks to fail it with a reason."""
+
+
+class Skill(PortsMixin, py_trees.behaviour.Behaviour):
+    """Base of every skill (abstract: subclasses declare INPUT_PORTS and OUTPUT_PORTS).
+
+    Args:
+        name: the node's name in the tree (unique).
+        ctx: the shared SkillContext.
+        params: a ``Params`` instance, or its fields as keyword arguments.
+    """
+
+    Params: ClassVar[type[SkillParams]] = SkillParams
+    #: one-line description shown by ``rgc validate --skills`` and in exported XML
+    summary: ClassVar[str] = ""
+
+    def __init__(
+        self,
+        name: str | None = None,
+        ctx: SkillContext | None = None,
+        params: SkillParams | None = None,
+        **kwargs: Any,
+    ) -> None:
+        super().__init__(name=name or type(self).__name__)
+        if ctx is None:
+            raise TypeError(f"{type(self).__name__} needs a SkillContext (ctx=...)")
+        self.ctx = ctx
+        if params is None:
+            params = build(self.Params, kwargs, f"skill {self.name}")
+        elif kwargs:
+            raise TypeError("give either params or keyword parameters, not both")
+        self.params = params
+        self.record = ctx.records.setdefault(self.name, SkillRecord(name=self.name))
+        self._t0 = 0.0
+        self._failure: str | None = None
+
+    # -- hooks for subclasses ----------------------------------------------------------------
+    def precondition(self) -> str | None:
+        """Why the skill cannot start now, or None."""
+        return None
+
+    def start(self) -> None:
+        """Start the skill's action (a controller, a gripper command). Never blocks."""
+
+    def step(self) -> Status:
+        """Watch the action; RUNNING, SUCCESS or FAILURE (raise SkillFailure for a reason)."""
+        return Status.SUCCESS
+
+    def postcondition(self) -> str | None:
+        """Why the skill's effect is not there although the action finished, or None."""
+        return None
+
+    def finish(self, status: Status) -> None:
+        """Clean up after SUCCESS, FAILURE or preemption (INVALID)."""
+
+    # -- the py_trees life -------------------------------------------------------------------
+    @property
+    def elapsed(self) -> float:
+        return self.ctx.now() - self._t0
+
+    def fail(self, reason: str) -> Status:
+        self._failure = reason
+        self.feedback_message = reason
+        return Status.FAILURE
+
+    def initialise(self) -> None:
+        self._t0 = self.ctx.now()
+        self._failure = None
+        self.feedback_message = ""
+        rec = self.record
+        rec.attempts += 1
+        rec.t_start, rec.t_end, rec.status, rec.message = self._t0, None, "RUNNING", ""
+        self.ctx.events(self._t0, self.name, f"start (attempt {rec.attempts})")
+        reason = self.precondition()
+        if reason is not None:
+            self._failure = f"precondition: {reason}"
+            return
+        try:
+            self.start()
+        except RgcError as exc:
+            self._failure = str(exc)
+
+    def update(self) -> Status:
+        if self._failure is not None:
+            return self.fail(self._failure)
+        if self.elapsed > self.params.timeout_s:
+            return self.fail(f"timeout after {self.params.timeout_s:g} s")
+        try:
+            status = self.step()
+        except RgcError as exc:
+            return self.fail(str(exc))
+        if status == Status.SUCCESS:
+            reason = self.postcondition()
+            if reason is not None:
+                return self.fail(f"postcondition: {reason}")
+        return status
+
+    def terminate(self, new_status: Status) -> None:
+        self.finish(new_status)
+        rec = self.record
+        rec.t_end = self.ctx.now()
+        rec.status = new_status.name
+        if new_status == Status.FAILURE:
+            rec.message = self._failure or self.feedback_message
+        elif new_status == Status.SUCCESS:
+            rec.message = self.feedback_message
+        self.ctx.events(rec.t_end, self.name, f"{new_status.name} {rec.message}".rstrip())
+
+    # -- helpers -----------------------------------------------------------------------------
+    def input(self, port: str) -> Any:
+        """Read an input port; a missing value fails the skill with the port's name."""
+        try:
+            return self.get_input(port)
+        except Exception as exc:  # py_trees raises NoDataAvailable/KeyError
+            raise SkillFailure(f"input port '{port}' has no data ({type(exc).__name__})") from None
+
+    def optional_input(self, port: str) -> Any:
+        """Read an optional input port; None when it holds no data."""
+        try:
+            return self.get_input(port)
+        except Exception:  # py_trees raises NoDataAvailable or KeyError
+            return None
+
+    def output(self, port: str, value: Any) -> None:
+        self._set_output(port, value)
+
+    @classmethod
+    def describe_params(cls) -> list[tuple[str, str, Any]]:
+        """(name, type, default) of each parameter, for validation messages and docs."""
+        out = []
+        for f in dataclasses.fields(cls.Params):
+            default = f.default if f.default is not dataclasses.MISSING else "(required)"
+            out.append((f.name, str(f.type), default))
+        return out
+
+
+def as_pose(value: Any) -> np.ndarray:
+    """A 4x4 pose from a blackboard value, or SkillFailure."""
+    arr = np.asarray(value, dtype=float)
+    if arr.shape != (4, 4) or not np.all(np.isfinite(arr)):
+        raise SkillFailure(f"expected a finite 4x4 pose, got shape {arr.shape}")
+    return arr

@@ -1,0 +1,74 @@
+"""What every skill may use: the robot's interfaces, the models and the user's configs.
+
+Never the simulator: a hardware backend builds the same context from a real robot.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from control.environment import EnvironmentConfig, load_environment
+from control.interfaces import Gripper, Robot
+from control.model import RobotModel
+from control.motion_config import MotionConfig, load_motion_config
+from control.pcac_config import PcacParams, load_pcac_config
+from control.planner import CollisionChecker, Planner
+from perception.interfaces import Camera
+from skills.task_poses import TaskPoses, load_task_poses
+
+
+@dataclass
+class SkillRecord:
+    """One skill node's history in a run (the report's ``skills`` list)."""
+
+    name: str
+    status: str = "INVALID"
+    attempts: int = 0
+    t_start: float | None = None
+    t_end: float | None = None
+    message: str = ""
+
+
+@dataclass
+class SkillContext:
+    """Shared by all skills of a tree.
+
+    Attributes:
+        robot, gripper, camera: the hardware interfaces.
+        model: the Pinocchio robot model.
+        motion, pcac, task_poses, environment: the user's configs.
+        events: a callback (time s, skill name, text) for logs and recordings.
+        records: each skill node's record, by node name.
+        extras: room for optional collaborators (a rerun recorder, a detector).
+    """
+
+    robot: Robot
+    gripper: Gripper
+    camera: Camera
+    model: RobotModel = field(default_factory=RobotModel)
+    motion: MotionConfig = field(default_factory=load_motion_config)
+    pcac: dict[str, PcacParams] = field(default_factory=load_pcac_config)
+    task_poses: TaskPoses = field(default_factory=load_task_poses)
+    environment: EnvironmentConfig = field(default_factory=load_environment)
+    events: Callable[[float, str, str], None] = lambda t, who, text: None
+    records: dict[str, SkillRecord] = field(default_factory=dict)
+    extras: dict[str, Any] = field(default_factory=dict)
+    _planners: dict[bytes, Planner] = field(default_factory=dict)
+
+    def now(self) -> float:
+        return self.robot.state().t
+
+    def planner(self, base_T_board: NDArray[np.float64] | None) -> Planner:
+        """A planner whose environment holds the board at ``base_T_board`` (cached)."""
+        key = b"" if base_T_board is None else np.round(base_T_board, 9).tobytes()
+        if key not in self._planners:
+            checker = CollisionChecker(
+                self.model, self.environment, base_T_board, self.motion.planner.obstacle_padding
+            )
+            self._planners[key] = Planner(checker, self.motion.planner)
+        return self._planners[key]

@@ -1,0 +1,202 @@
+"""Free-space motion skills: to a task pose (eq. (1), IK, RRT-Connect, Ruckig, joint control),
+straight approach and retreat lines, and back home."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Literal
+
+import numpy as np
+from py_trees.common import Status
+from py_trees.ports import PortInformation
+
+from configs.schema import bounds
+from control.cartesian import CartesianLineController
+from control.ik import solve_ik
+from control.joint_controller import JointTrajectoryController
+from control.planner import plan_motion
+from control.trajectory import plan_trajectory
+from control.transforms import make_T, rotation_angle
+from skills.base import Skill, SkillFailure, SkillParams, as_pose
+from skills.registry import register
+from skills.task_poses import base_T_task
+
+POSE_PORT = PortInformation(data_type=np.ndarray, description="4x4 pose (base frame)")
+OFFSET_PORT = PortInformation(
+    data_type=np.ndarray, required=False, description="task-frame offset [x, y, z], m"
+)
+_SETTLED_SPEED = 0.02  # rad/s: the arm counts as stopped
+
+
+def previous_user_torque(skill: Skill) -> np.ndarray:
+    """The gravity-free torque now commanded, so the next controller starts smoothly."""
+    s = skill.ctx.robot.state()
+    return s.tau_commanded - skill.ctx.model.gravity(s.q, s.gripper_width)
+
+
+def hand_pose(skill: Skill) -> np.ndarray:
+    s = skill.ctx.robot.state()
+    return skill.ctx.model.fk(s.q, s.gripper_width)
+
+
+class _JointMotion(Skill):
+    """Shared: follow a joint trajectory to a goal configuration, then check the hand pose."""
+
+    goal_pose: np.ndarray
+    jtc: JointTrajectoryController
+
+    def _go(self, q_goal: np.ndarray, board: np.ndarray | None, planned: bool) -> None:
+        ctx, state = self.ctx, self.ctx.robot.state()
+        if planned:
+            _, traj = plan_motion(
+                ctx.planner(board),
+                state.q,
+                q_goal,
+                ctx.motion.trajectory,
+                seed=int(state.t * 1000),
+                width=state.gripper_width,
+            )
+        else:
+            traj = plan_trajectory(ctx.model, [state.q, q_goal], ctx.motion.trajectory)
+        self.jtc = JointTrajectoryController(
+            ctx.model, traj, ctx.motion.joint_controller, previous_user_torque(self)
+        )
+        ctx.robot.set_controller(self.jtc)
+
+    def step(self) -> Status:
+        if self.jtc.done and np.max(np.abs(self.ctx.robot.state().dq)) < _SETTLED_SPEED:
+            return Status.SUCCESS
+        return Status.RUNNING
+
+    def postcondition(self) -> str | None:
+        T = hand_pose(self)
+        dp = float(np.linalg.norm(T[:3, 3] - self.goal_pose[:3, 3]))
+        dr = rotation_angle(T[:3, :3].T @ self.goal_pose[:3, :3])
+        if dp > 0.002 or dr > np.radians(1.0):
+            return f"hand {dp * 1e3:.1f} mm and {np.degrees(dr):.2f} deg from the goal"
+        return None
+
+
+@dataclass(frozen=True)
+class MoveToTaskPoseParams(SkillParams):
+    task: str = ""
+    height: float = field(default=0.0, metadata=bounds(lo=0.0, hi=1.0))
+    offset: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    planned: bool = True
+    timeout_s: float = 30.0
+
+    def __post_init__(self) -> None:
+        if not self.task:
+            raise ValueError("task: the name of a pose in configs/task_poses.yaml is required")
+
+
+@register
+class MoveToTaskPose(_JointMotion):
+    """Move the hand to a task pose of the board (eq. (1)), ``height`` above it along the
+    board's normal, collision-free; an ``offset`` port (Algorithm 1) shifts it in the task
+    frame."""
+
+    Params = MoveToTaskPoseParams
+    summary = "collision-free motion to board_T_task (+height along board z, + offset)"
+    INPUT_PORTS = {"board_pose": POSE_PORT, "offset": OFFSET_PORT}
+    OUTPUT_PORTS = {}
+
+    def precondition(self) -> str | None:
+        try:
+            self.ctx.task_poses.tb_T(self.params.task)
+        except Exception as exc:
+            return str(exc)
+        return None
+
+    def start(self) -> None:
+        p = self.params
+        board = as_pose(self.input("board_pose"))
+        offset = np.asarray(p.offset, dtype=float)
+        adapted = self.optional_input("offset")
+        if adapted is not None:
+            offset = offset + np.asarray(adapted, dtype=float)
+        lift = make_T(np.eye(3), [0.0, 0.0, p.height])
+        tb_T = lift @ self.ctx.task_poses.tb_T(p.task)
+        self.goal_pose = base_T_task(board, tb_T, make_T(np.eye(3), offset))
+        state = self.ctx.robot.state()
+        q_goal = solve_ik(
+            self.ctx.model,
+            self.goal_pose,
+            state.q,
+            self.ctx.motion.ik,
+            rng=np.random.default_rng(round(state.t * 1000)),
+        ).q
+        self._go(q_goal, board, p.planned)
+
+
+@dataclass(frozen=True)
+class MoveHomeParams(SkillParams):
+    timeout_s: float = 30.0
+
+
+@register
+class MoveHome(_JointMotion):
+    """Back to the home posture of configs/robot.yaml (planned around the environment)."""
+
+    Params = MoveHomeParams
+    summary = "collision-free motion to the home posture"
+    INPUT_PORTS = {"board_pose": PortInformation(data_type=np.ndarray, required=False)}
+    OUTPUT_PORTS = {}
+
+    def start(self) -> None:
+        board = self.optional_input("board_pose")
+        q = self.ctx.model.home_q
+        self.goal_pose = self.ctx.model.fk(q)
+        self._go(q, None if board is None else as_pose(board), True)
+
+
+@dataclass(frozen=True)
+class MoveLinearParams(SkillParams):
+    axis: Literal["x", "y", "z"] = "z"
+    frame: Literal["tool", "board"] = "board"
+    distance: float = field(default=0.0, metadata=bounds(lo=-0.5, hi=0.5))
+    speed: float = field(default=0.05, metadata=bounds(lo=0.0, hi=0.5, open_lo=True))
+    tolerance: float = field(default=0.003, metadata=bounds(lo=0.0, open_lo=True))
+    timeout_s: float = 10.0
+
+
+@register
+class MoveLinear(Skill):
+    """A straight hand motion of ``distance`` m along an axis of the tool or the board frame
+    (approach, retreat), under Cartesian impedance."""
+
+    Params = MoveLinearParams
+    summary = "straight approach/retreat along a tool or board axis"
+    INPUT_PORTS = {"board_pose": PortInformation(data_type=np.ndarray, required=False)}
+    OUTPUT_PORTS = {}
+
+    def start(self) -> None:
+        p = self.params
+        T = hand_pose(self)
+        if p.frame == "board":
+            board = self.optional_input("board_pose")
+            if board is None:
+                raise SkillFailure("frame 'board' needs the board_pose port")
+            R = as_pose(board)[:3, :3]
+        else:
+            R = T[:3, :3]
+        direction = R[:, "xyz".index(p.axis)]
+        goal = T.copy()
+        goal[:3, 3] += p.distance * direction
+        self.goal_pose = goal
+        self.controller = CartesianLineController(
+            self.ctx.model, goal, speed=p.speed, previous_user_torque=previous_user_torque(self)
+        )
+        self.ctx.robot.set_controller(self.controller)
+
+    def step(self) -> Status:
+        c = self.controller
+        if c.done and np.max(np.abs(self.ctx.robot.state().dq)) < _SETTLED_SPEED:
+            return Status.SUCCESS
+        return Status.RUNNING
+
+    def postcondition(self) -> str | None:
+        dp = float(np.linalg.norm(hand_pose(self)[:3, 3] - self.goal_pose[:3, 3]))
+        if dp > self.params.tolerance:
+            return f"hand stopped {dp * 1e3:.1f} mm short of the line's end (blocked?)"
+        return None

@@ -1,0 +1,365 @@
+"""The YAML tree format: parse and validate a tree file into NodeSpecs, before anything runs.
+
+A file holds ``main`` (the tree to run), optional ``include`` (files whose ``trees`` become
+available here, paths relative to this file) and ``trees`` (named trees). A node is a mapping
+with one key, its kind:
+
+- composites ``sequence``, ``selector``: ``{children: [...], memory: true, name: ...}``;
+  ``parallel``: ``{children: [...], policy: all | one, name: ...}``
+- decorators ``retry`` ``{num_failures: n, child: ...}``, ``timeout`` ``{duration: s, child}``,
+  ``inverter`` ``{child}``, ``retry_adapt`` ``{params: {...}, ports: {...}, child}``
+  (Algorithm 1)
+- ``subtree``: ``{tree: name, params: {key: value}}``; inside the subtree, a string value
+  ``"${key}"`` is replaced by the parameter (a subtree declares defaults under its own
+  ``params``)
+- a skill by its registered name: ``{params: {...}, ports: {port: "{key}"}, name: ...}``.
+  Parameters are validated against the skill's declared ones (types, ranges); ports wire
+  blackboard keys (a port left out uses the key of its own name).
+
+Validation reports the first problem as ``file:line:column: what was expected``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from configs.errors import ConfigError, InputError
+from configs.schema import build
+from skills.registry import closest, get_skill, skill_names
+from skills.retry_adapt import RetryAdaptPose
+from trees.yaml_source import Located, LocatedList, Mark, load_located
+
+COMPOSITES = ("sequence", "selector", "parallel")
+DECORATORS = ("retry", "timeout", "inverter", "retry_adapt")
+KINDS = (*COMPOSITES, *DECORATORS, "subtree")
+_PORT = re.compile(r"^\{([A-Za-z_][A-Za-z0-9_/]*)\}$")
+_PARAM = re.compile(r"^\$\{([A-Za-z_][A-Za-z0-9_]*)\}$")
+_PARAM_ANY = re.compile(r"\$\{([A-Za-z_][A-Za-z0-9_]*)\}")
+
+
+@dataclass
+class NodeSpec:
+    """A validated node: what to build, with where it was written."""
+
+    kind: str  # a composite, a decorator, or "skill"
+    name: str
+    mark: Mark
+    skill: str = ""
+    params: Any = None
+    ports: dict[str, str] = field(default_factory=dict)
+    options: dict[str, Any] = field(default_factory=dict)
+    children: list[NodeSpec] = field(default_factory=list)
+
+    def iterate(self):
+        yield self
+        for c in self.children:
+            yield from c.iterate()
+
+
+@dataclass
+class TreeFile:
+    """A parsed tree file with its includes resolved."""
+
+    path: Path
+    main: str
+    trees: dict[str, Located]
+    root: NodeSpec
+
+
+def _empty(mark: Mark) -> Located:
+    out = Located()
+    out.mark, out.key_marks = mark, {}
+    return out
+
+
+def _expect_mapping(value: Any, mark: Mark, what: str) -> Located:
+    if not isinstance(value, Located):
+        raise mark.error(f"{what} must be a mapping, got {type(value).__name__}")
+    return value
+
+
+def _check_keys(m: Located, allowed: set[str], what: str) -> None:
+    for key in m:
+        if key not in allowed:
+            raise m.key_marks[key].error(
+                f"unknown key '{key}' in {what}; expected one of {sorted(allowed)}"
+            )
+
+
+def _substitute(value: Any, params: dict[str, Any], mark: Mark) -> Any:
+    """Replace "${name}" strings by subtree parameters, recursively."""
+    if isinstance(value, str):
+        for name in _PARAM_ANY.findall(value):
+            if name not in params:
+                raise mark.error(f"subtree parameter '{name}' is not set; known: {sorted(params)}")
+        m = _PARAM.match(value)
+        if m:  # the whole string: the parameter's own type
+            return params[m.group(1)]
+        return _PARAM_ANY.sub(lambda g: str(params[g.group(1)]), value)
+    if isinstance(value, Located):
+        out = Located({k: _substitute(v, params, value.key_marks[k]) for k, v in value.items()})
+        out.mark, out.key_marks = value.mark, value.key_marks
+        return out
+    if isinstance(value, LocatedList):
+        out = LocatedList(_substitute(v, params, value.item_marks[i]) for i, v in enumerate(value))
+        out.mark, out.item_marks = value.mark, value.item_marks
+        return out
+    return value
+
+
+class _Parser:
+    def __init__(self, trees: dict[str, Located]) -> None:
+        self.trees = trees
+        self.names: dict[str, int] = {}
+        self.stack: list[str] = []
+
+    def unique(self, base: str) -> str:
+        n = self.names.get(base, 0) + 1
+        self.names[base] = n
+        return base if n == 1 else f"{base} #{n}"
+
+    def node(self, value: Any, mark: Mark, prefix: str, params: dict[str, Any]) -> NodeSpec:
+        value = _substitute(value, params, mark)
+        m = _expect_mapping(value, mark, "a node")
+        if len(m) != 1:
+            raise m.mark.error(
+                f"a node is a mapping with one key (its kind or skill), got {list(m)}"
+            )
+        ((kind, body),) = m.items()
+        bmark = m.key_marks[kind]
+        if body is None:
+            body = _empty(bmark)
+        body = _expect_mapping(body, bmark, f"'{kind}'")
+        if kind in COMPOSITES:
+            return self.composite(kind, body, prefix, params)
+        if kind in DECORATORS:
+            return self.decorator(kind, body, prefix, params)
+        if kind == "subtree":
+            return self.subtree(body, prefix, params)
+        return self.skill(kind, body, m.key_marks[kind], prefix)
+
+    def composite(self, kind: str, b: Located, prefix: str, params: dict) -> NodeSpec:
+        allowed = {"name", "children", "memory"} | ({"policy"} if kind == "parallel" else set())
+        _check_keys(b, allowed, kind)
+        children = b.get("children")
+        if not isinstance(children, LocatedList) or not children:
+            raise b.mark.error(f"'{kind}' needs a non-empty list 'children'")
+        options: dict[str, Any] = {}
+        memory = b.get("memory", True)
+        if not isinstance(memory, bool):
+            raise b.key_marks["memory"].error("memory must be true or false")
+        options["memory"] = memory
+        if kind == "parallel":
+            policy = b.get("policy", "all")
+            if policy not in ("all", "one"):
+                raise b.key_marks["policy"].error("policy must be 'all' or 'one'")
+            options["policy"] = policy
+        name = self.unique(prefix + str(b.get("name", kind)))
+        spec = NodeSpec(kind=kind, name=name, mark=b.mark, options=options)
+        spec.children = [
+            self.node(c, children.item_marks[i], prefix, params) for i, c in enumerate(children)
+        ]
+        return spec
+
+    def decorator(self, kind: str, b: Located, prefix: str, params: dict) -> NodeSpec:
+        allowed = {"name", "child"} | {
+            "retry": {"num_failures"},
+            "timeout": {"duration"},
+            "inverter": set(),
+            "retry_adapt": {"params", "ports"},
+        }[kind]
+        _check_keys(b, allowed, kind)
+        if "child" not in b:
+            raise b.mark.error(f"'{kind}' needs a 'child' node")
+        options: dict[str, Any] = {}
+        if kind == "retry":
+            n = b.get("num_failures", 3)
+            if isinstance(n, bool) or not isinstance(n, int) or n < 1:
+                raise b.key_marks.get("num_failures", b.mark).error(
+                    "num_failures must be an integer >= 1"
+                )
+            options["num_failures"] = n
+        if kind == "timeout":
+            d = b.get("duration")
+            if isinstance(d, bool) or not isinstance(d, int | float) or d <= 0:
+                raise b.key_marks.get("duration", b.mark).error(
+                    "duration must be a number of seconds > 0"
+                )
+            options["duration"] = float(d)
+        spec = NodeSpec(
+            kind=kind,
+            name=self.unique(prefix + str(b.get("name", kind))),
+            mark=b.mark,
+            options=options,
+        )
+        if kind == "retry_adapt":
+            spec.params = self.params(RetryAdaptPose.Params, b, "retry_adapt")
+            spec.ports = self.ports(RetryAdaptPose, b)
+        spec.children = [self.node(b["child"], b.key_marks["child"], prefix, params)]
+        return spec
+
+    def subtree(self, b: Located, prefix: str, params: dict) -> NodeSpec:
+        _check_keys(b, {"tree", "params", "name"}, "subtree")
+        tree = b.get("tree")
+        if not isinstance(tree, str):
+            raise b.mark.error("subtree needs 'tree': the name of a tree")
+        if tree not in self.trees:
+            raise b.key_marks["tree"].error(f"unknown tree '{tree}'; known: {sorted(self.trees)}")
+        if tree in self.stack:
+            raise b.key_marks["tree"].error(f"subtree '{tree}' includes itself")
+        given = b.get("params") or _empty(b.mark)
+        _expect_mapping(given, b.key_marks.get("params", b.mark), "subtree params")
+        return self.tree(tree, given, prefix + str(b.get("name", tree)) + "/")
+
+    def tree(self, tree: str, given: dict, prefix: str) -> NodeSpec:
+        body = self.trees[tree]
+        _check_keys(body, {"params", "root"}, f"tree '{tree}'")
+        if "root" not in body:
+            raise body.mark.error(f"tree '{tree}' needs a 'root' node")
+        declared = dict(body.get("params", {}) or {})
+        for key in given:
+            if key not in declared:
+                raise given.key_marks[key].error(
+                    f"tree '{tree}' has no parameter '{key}'; it declares {sorted(declared)}"
+                )
+        declared.update(given)
+        self.stack.append(tree)
+        try:
+            return self.node(body["root"], body.key_marks["root"], prefix, declared)
+        finally:
+            self.stack.pop()
+
+    def params(self, cls: type, b: Located, what: str) -> Any:
+        mark = b.key_marks.get("params", b.mark)
+        raw = b.get("params") or _empty(mark)
+        raw = _expect_mapping(raw, mark, f"params of {what}")
+        try:
+            return build(cls, dict(raw), "", "")
+        except ConfigError as exc:
+            key = exc.where.split(".")[0].split("[")[0] if exc.where else ""
+            where = raw.key_marks.get(key, mark) if isinstance(raw, Located) else mark
+            fields = ", ".join(f.name for f in dataclasses.fields(cls))
+            raise where.error(
+                f"{what}: {exc.where}: {exc.problem} (parameters: {fields})"
+                if exc.where and exc.where != "(top level)"
+                else f"{what}: {exc.problem}"
+            ) from None
+
+    def ports(self, cls: type, b: Located) -> dict[str, str]:
+        mark = b.key_marks.get("ports", b.mark)
+        raw = b.get("ports") or _empty(mark)
+        raw = _expect_mapping(raw, mark, "ports")
+        known = {**cls.INPUT_PORTS, **cls.OUTPUT_PORTS}
+        out = {}
+        for port, key in raw.items():
+            if port not in known:
+                raise raw.key_marks[port].error(
+                    f"{cls.__name__} has no port '{port}'; its ports: {sorted(known)}"
+                )
+            m = _PORT.match(key) if isinstance(key, str) else None
+            if m is None:
+                raise raw.key_marks[port].error(
+                    f"port '{port}' must name a blackboard key as \"{{key}}\", got {key!r}"
+                )
+            out[port] = m.group(1)
+        for port in known:
+            out.setdefault(port, port)
+        return out
+
+    def skill(self, kind: str, b: Located, mark: Mark, prefix: str) -> NodeSpec:
+        try:
+            cls = get_skill(kind)
+        except InputError:
+            near = closest(kind)
+            hint = f"; did you mean {', '.join(near)}?" if near else ""
+            raise mark.error(
+                f"unknown node '{kind}'{hint} (composites and decorators: {list(KINDS)}; "
+                f"skills: {skill_names()})"
+            ) from None
+        _check_keys(b, {"params", "ports", "name"}, kind)
+        spec = NodeSpec(
+            kind="skill",
+            skill=kind,
+            name=self.unique(prefix + str(b.get("name", kind))),
+            mark=mark,
+            params=self.params(cls.Params, b, kind),
+            ports=self.ports(cls, b),
+        )
+        return spec
+
+
+def _load_with_includes(path: Path, seen: set[Path]) -> tuple[Located, dict[str, Located]]:
+    doc = load_located(path)
+    doc = _expect_mapping(doc, Mark(str(path), 1, 1), "a tree file")
+    _check_keys(doc, {"main", "include", "trees"}, "a tree file")
+    trees: dict[str, Located] = {}
+    includes = doc.get("include") or LocatedList()
+    if not isinstance(includes, LocatedList):
+        raise doc.key_marks["include"].error("include must be a list of file paths")
+    for i, inc in enumerate(includes):
+        target = (path.parent / str(inc)).resolve()
+        if target in seen:
+            continue
+        if not target.is_file():
+            raise includes.item_marks[i].error(f"included file {target} does not exist")
+        seen.add(target)
+        _, inc_trees = _load_with_includes(target, seen)
+        trees.update(inc_trees)
+    own = doc.get("trees")
+    if own is None:
+        own = _empty(doc.mark)
+    own = _expect_mapping(own, doc.key_marks.get("trees", doc.mark), "trees")
+    for name, body in own.items():
+        trees[name] = _expect_mapping(body, own.key_marks[name], f"tree '{name}'")
+    return doc, trees
+
+
+def parse_tree_file(path: str | Path) -> TreeFile:
+    """Parse and validate ``path`` and its includes into a NodeSpec tree.
+
+    Raises:
+        ConfigError: ``file:line:column: problem`` for the first problem found.
+    """
+    path = Path(path).resolve()
+    doc, trees = _load_with_includes(path, {path})
+    main = doc.get("main")
+    if not isinstance(main, str):
+        raise Mark(str(path), 1, 1).error("the file needs 'main': the name of the tree to run")
+    if main not in trees:
+        raise doc.key_marks["main"].error(f"main tree '{main}' not found; trees: {sorted(trees)}")
+    parser = _Parser(trees)
+    root = parser.tree(main, {}, "")
+    check_blackboard(root)
+    return TreeFile(path=path, main=main, trees=trees, root=root)
+
+
+def check_blackboard(root: NodeSpec) -> None:
+    """Every required input key must be written by some node of the tree."""
+    written: set[str] = set()
+    for spec in root.iterate():
+        cls = _node_class(spec)
+        if cls is not None:
+            written |= {spec.ports[p] for p in cls.OUTPUT_PORTS}
+    for spec in root.iterate():
+        cls = _node_class(spec)
+        if cls is None:
+            continue
+        for port, info in cls.INPUT_PORTS.items():
+            key = spec.ports[port]
+            if info.required and not info.has_default and key not in written:
+                raise spec.mark.error(
+                    f"{spec.skill or spec.kind} reads blackboard key '{key}' (port '{port}') "
+                    "that no node of the tree writes"
+                )
+
+
+def _node_class(spec: NodeSpec) -> type | None:
+    if spec.kind == "skill":
+        return get_skill(spec.skill)
+    if spec.kind == "retry_adapt":
+        return RetryAdaptPose
+    return None

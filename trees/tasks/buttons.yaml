@@ -1,0 +1,21 @@
+# Press a push button of the board: the start (blue) or stop (red) button.
+# Runnable alone: `rgc run trees/tasks/buttons.yaml` locates the board and presses blue.
+main: press_blue_alone
+trees:
+  press_button:
+    params: {button: button_blue, force: 10.0}
+    root:
+      sequence:
+        name: press ${button}
+        children:
+          - GripperMove: {params: {width: 0.0}}
+          - MoveToTaskPose: {params: {task: "${button}", height: 0.05}}
+          - MoveLinear: {params: {axis: z, frame: board, distance: -0.05, speed: 0.08}}
+          - PressButton: {params: {force: "${force}", hold_s: 0.3}}
+          - MoveLinear: {name: retreat, params: {axis: z, frame: board, distance: 0.05}}
+  press_blue_alone:
+    root:
+      sequence:
+        children:
+          - LocateBoard: {}
+          - subtree: {tree: press_button, params: {button: button_blue}}
