@@ -45,6 +45,40 @@ def _needs_tree(args: argparse.Namespace) -> int:
     return _not_implemented(args)
 
 
+def _run(args: argparse.Namespace) -> int:
+    from trees.commands.run import run
+
+    return run(args)
+
+
+def _validate(args: argparse.Namespace) -> int:
+    from trees.spec import parse_tree_file
+
+    spec = parse_tree_file(resolve_tree(args.tree))
+    nodes = list(spec.root.iterate())
+    skills = sorted({n.skill for n in nodes if n.kind == "skill"})
+    print(f"{args.tree}: valid, main tree '{spec.main}', {len(nodes)} nodes, skills {skills}")
+    return EXIT_OK
+
+
+def _show(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from trees import show
+    from trees.spec import parse_tree_file
+
+    spec = parse_tree_file(resolve_tree(args.tree))
+    if args.dot:
+        out = Path(args.dot)
+        if not out.parent.exists():
+            raise InputError(f"{out}: folder {out.parent} does not exist")
+        out.write_text(show.dot(spec.root))
+        print(f"wrote {out}")
+    else:
+        print(show.unicode(spec.root))
+    return EXIT_OK
+
+
 def _sim(args: argparse.Namespace) -> int:
     from sim import snapshot  # imports mujoco: only when needed
     from sim.world import World
@@ -90,7 +124,7 @@ def build_parser() -> argparse.ArgumentParser:
     rec.add_argument("--rrd", metavar="FILE.rrd", help="save a rerun recording")
     rec.add_argument("--spawn", action="store_true", help="open the rerun viewer live")
     p.add_argument("--quiet", action="store_true", help="no live tree in the terminal")
-    p.set_defaults(handler=_needs_tree)
+    p.set_defaults(handler=_run)
 
     p = sub.add_parser("bench", help="many seeded runs: the paper's Tables I and II")
     _add_tree_arg(p)
@@ -102,12 +136,12 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("validate", help="check a tree (schema, skills, ports); no simulation")
     p.add_argument("tree", metavar="TREE", help="YAML behavior tree")
-    p.set_defaults(handler=_needs_tree)
+    p.set_defaults(handler=_validate)
 
     p = sub.add_parser("show", help="print a tree, or write it as Graphviz")
     _add_tree_arg(p)
     p.add_argument("--dot", metavar="FILE", help="write Graphviz dot")
-    p.set_defaults(handler=_needs_tree)
+    p.set_defaults(handler=_show)
 
     p = sub.add_parser("detect", help="the Board Detector alone, against ground truth")
     p.add_argument("--seed", type=int, default=0)
