@@ -72,7 +72,7 @@ class TreeFile:
 
 def _empty(mark: Mark) -> Located:
     out = Located()
-    out.mark, out.key_marks = mark, {}
+    out.mark, out.key_marks, out.keys_at = mark, {}, {}
     return out
 
 
@@ -85,7 +85,7 @@ def _expect_mapping(value: Any, mark: Mark, what: str) -> Located:
 def _check_keys(m: Located, allowed: set[str], what: str) -> None:
     for key in m:
         if key not in allowed:
-            raise m.key_marks[key].error(
+            raise m.keys_at[key].error(
                 f"unknown key '{key}' in {what}; expected one of {sorted(allowed)}"
             )
 
@@ -102,7 +102,7 @@ def _substitute(value: Any, params: dict[str, Any], mark: Mark) -> Any:
         return _PARAM_ANY.sub(lambda g: str(params[g.group(1)]), value)
     if isinstance(value, Located):
         out = Located({k: _substitute(v, params, value.key_marks[k]) for k, v in value.items()})
-        out.mark, out.key_marks = value.mark, value.key_marks
+        out.mark, out.key_marks, out.keys_at = value.mark, value.key_marks, value.keys_at
         return out
     if isinstance(value, LocatedList):
         out = LocatedList(_substitute(v, params, value.item_marks[i]) for i, v in enumerate(value))
@@ -223,7 +223,7 @@ class _Parser:
         declared = dict(body.get("params", {}) or {})
         for key in given:
             if key not in declared:
-                raise given.key_marks[key].error(
+                raise given.keys_at[key].error(
                     f"tree '{tree}' has no parameter '{key}'; it declares {sorted(declared)}"
                 )
         declared.update(given)
@@ -257,7 +257,7 @@ class _Parser:
         out = {}
         for port, key in raw.items():
             if port not in known:
-                raise raw.key_marks[port].error(
+                raise raw.keys_at[port].error(
                     f"{cls.__name__} has no port '{port}'; its ports: {sorted(known)}"
                 )
             m = _PORT.match(key) if isinstance(key, str) else None

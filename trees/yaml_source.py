@@ -26,7 +26,8 @@ class Located(dict):
     """A mapping that remembers where it and each of its keys' values were written."""
 
     mark: Mark
-    key_marks: dict[str, Mark]
+    key_marks: dict[str, Mark]  # where each value starts
+    keys_at: dict[str, Mark]  # where each key is written
 
 
 class LocatedList(list):
@@ -43,6 +44,7 @@ def _convert(file: str, node: yaml.Node) -> Any:
         out = Located()
         out.mark = _mark(file, node)
         out.key_marks = {}
+        out.keys_at = {}
         for k, v in node.value:
             key = _convert(file, k)
             if not isinstance(key, str | int | float | bool):
@@ -51,6 +53,7 @@ def _convert(file: str, node: yaml.Node) -> Any:
                 raise _mark(file, k).error(f"duplicate key '{key}'")
             out[key] = _convert(file, v)
             out.key_marks[key] = _mark(file, v)
+            out.keys_at[key] = _mark(file, k)
         return out
     if isinstance(node, yaml.SequenceNode):
         seq = LocatedList(_convert(file, n) for n in node.value)
