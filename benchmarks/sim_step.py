@@ -28,11 +28,12 @@ def _key_between_fingers(spec: mujoco.MjSpec) -> None:
     tcp = np.array([0.3069, 0.0, 0.4869])
     lift = spec.worldbody.add_body(name="bench_lift", pos=[*tcp[:2], 0.0])
     top = tcp[2] - KEY_BOW[2]
+    # thinner than the key across the fingers, so the pads close on the key alone
     g = lift.add_geom(
-        type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.01, 0.01, top / 2], pos=[0, 0, top / 2]
+        type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.01, 0.0015, top / 2], pos=[0, 0, top / 2]
     )
     set_contact_group(g, "static")
-    key = spec.worldbody.add_body(name="bench_key", pos=tcp.tolist(), euler=[0, 0, np.pi / 2])
+    key = spec.worldbody.add_body(name="bench_key", pos=tcp.tolist())  # thin along y
     key.add_freejoint()
     g = key.add_geom(type=mujoco.mjtGeom.mjGEOM_BOX, size=list(KEY_BOW), mass=0.01, condim=4)
     set_contact_group(g, "object")
@@ -59,7 +60,7 @@ def measure(seconds: float, seed: int) -> dict[str, float]:
 
     holding = World(seed=seed, extras=_key_between_fingers)
     holding.gripper.grasp(2 * KEY_BOW[1], force=20.0, eps=0.002)
-    holding.robot.step(1.0)
+    holding.robot.step(2.0)  # 1.5 s to close from 80 mm at 5 cm/s
     held = holding.gripper.state().is_grasped
     hold_us = _time_per_step(lambda n: holding.robot.step(n * TIMESTEP), seconds)
     return {

@@ -57,13 +57,18 @@ def apply_physics_options(spec: mujoco.MjSpec) -> None:
     """The solver settings measured to insert sub-millimetre pegs without tunnelling.
 
     1 ms step, implicit-fast integrator, elliptic friction cones with impratio 10 (no slip in
-    friction grasps), and a fixed model extent so camera clipping planes are in metres.
+    friction grasps), island sleeping, and a fixed model extent so camera clipping planes are
+    in metres.
     """
     spec.option.timestep = TIMESTEP
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
     spec.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
     spec.option.impratio = 10.0
     spec.option.noslip_iterations = 0
+    # Island sleeping: bodies at rest (the board's parts in their holders) cost nothing until
+    # something touches them; a contact or an applied force wakes them. A kinematic (mocap)
+    # support moved away does not: test fixtures that do that turn sleeping off.
+    spec.option.enableflags |= mujoco.mjtEnableBit.mjENBL_SLEEP
     spec.compiler.autolimits = True
     spec.stat.extent = 1.0
     spec.visual.map.znear = 0.01  # x extent: 1 cm near plane for the wrist camera

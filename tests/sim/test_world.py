@@ -55,7 +55,12 @@ def test_non_finite_torques_never_reach_the_robot(world: World, bad: float) -> N
 
 
 def _cell_on_a_lift(spec: mujoco.MjSpec) -> None:
-    """An AA cell standing on a mocap lift, its middle between the open fingertips at home."""
+    """An AA cell standing on a mocap lift, its middle between the open fingertips at home.
+
+    Sleeping is off here: a sleeping body does not notice a kinematic (mocap) support moving
+    away, and this fixture's point is to take the support away.
+    """
+    spec.option.enableflags &= ~int(mujoco.mjtEnableBit.mjENBL_SLEEP)
     tcp = np.array([0.3069, 0.0, 0.4869])  # panda_hand_tcp at the home pose
     lift = spec.worldbody.add_body(name="lift", mocap=True, pos=[*tcp[:2], 0.0])
     top = tcp[2] - CELL_HALF_LENGTH
