@@ -26,7 +26,7 @@ class _PcacSkill(Skill):
     """Shared: start a PCAC from configs/pcac.yaml, track the hand in the task frame."""
 
     pcac_task: str = "hold"
-    pcac: Pcac
+    pcac: Pcac | None = None
 
     def _start_pcac(self, force_override: dict[int, float] | None = None) -> None:
         name = getattr(self.params, "pcac", self.pcac_task)
@@ -43,6 +43,18 @@ class _PcacSkill(Skill):
         self.pcac = Pcac(self.ctx.model, params, previous_user_torque=previous_user_torque(self))
         self.ctx.robot.set_controller(self.pcac)
         self.T0 = hand_pose(self)
+
+    def finish(self, status: Status) -> None:
+        """Hand over to a pure impedance hold where the hand is now: a force-controlled axis
+        left running would keep pushing (or turning) through whatever skill comes next."""
+        if getattr(self, "pcac", None) is None:
+            return
+        hold = self.ctx.pcac.get("hold")
+        if hold is not None and self.ctx.robot.state() is not None:
+            self.ctx.robot.set_controller(
+                Pcac(self.ctx.model, hold, previous_user_torque=previous_user_torque(self))
+            )
+        self.pcac = None
 
     def travel(self) -> np.ndarray:
         """Hand displacement since start in the start hand frame, m."""

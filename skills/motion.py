@@ -12,11 +12,11 @@ from py_trees.ports import PortInformation
 
 from configs.schema import bounds
 from control.cartesian import CartesianLineController
-from control.ik import solve_ik
+from control.ik import IkError, solve_ik
 from control.joint_controller import JointTrajectoryController
 from control.planner import plan_motion
 from control.trajectory import plan_trajectory
-from control.transforms import make_T, rotation_angle
+from control.transforms import make_T, rot_z, rotation_angle
 from skills.base import Skill, SkillFailure, SkillParams, as_pose
 from skills.registry import register
 from skills.task_poses import base_T_task
@@ -83,6 +83,11 @@ class MoveToTaskPoseParams(SkillParams):
     height: float = field(default=0.0, metadata=bounds(lo=0.0, hi=1.0))
     offset: tuple[float, float, float] = (0.0, 0.0, 0.0)
     planned: bool = True
+    #: the grip is symmetric under a half turn about the tool z: both ways are candidates
+    symmetric: bool = False
+    #: joint 7 (the tool roll) must keep this much travel after arriving, deg; negative is
+    #: towards its lower limit (a later turn of the tool about -z needs it)
+    wrist_room_deg: float = field(default=0.0, metadata=bounds(lo=-300.0, hi=300.0))
     timeout_s: float = 30.0
 
     def __post_init__(self) -> None:
@@ -117,15 +122,28 @@ class MoveToTaskPose(_JointMotion):
             offset = offset + np.asarray(adapted, dtype=float)
         lift = make_T(np.eye(3), [0.0, 0.0, p.height])
         tb_T = lift @ self.ctx.task_poses.tb_T(p.task)
-        self.goal_pose = base_T_task(board, tb_T, make_T(np.eye(3), offset))
+        goal = base_T_task(board, tb_T, make_T(np.eye(3), offset))
+        half_turn = make_T(rot_z(np.pi), [0.0, 0.0, 0.0])
+        candidates = [goal, goal @ half_turn] if p.symmetric else [goal]
         state = self.ctx.robot.state()
-        q_goal = solve_ik(
-            self.ctx.model,
-            self.goal_pose,
-            state.q,
-            self.ctx.motion.ik,
-            rng=np.random.default_rng(round(state.t * 1000)),
-        ).q
+        model = self.ctx.model
+        room = np.radians(p.wrist_room_deg)
+        best, reasons = None, []
+        for pose in candidates:
+            rng = np.random.default_rng(round(state.t * 1000))
+            try:
+                q = solve_ik(model, pose, state.q, self.ctx.motion.ik, rng=rng).q
+            except IkError as exc:
+                reasons.append(str(exc))
+                continue
+            if not model.q_lower[6] + 0.05 <= q[6] + room <= model.q_upper[6] - 0.05:
+                reasons.append(f"joint 7 at {q[6]:.2f} rad leaves no {p.wrist_room_deg:g} deg")
+                continue
+            if best is None or np.linalg.norm(q - state.q) < np.linalg.norm(best[0] - state.q):
+                best = (q, pose)
+        if best is None:
+            raise SkillFailure("no reachable goal: " + "; ".join(reasons))
+        q_goal, self.goal_pose = best
         self._go(q_goal, board, p.planned)
 
 

@@ -51,6 +51,18 @@ def _run(args: argparse.Namespace) -> int:
     return run(args)
 
 
+def _detect(args: argparse.Namespace) -> int:
+    from trees.commands.detect import run
+
+    return run(args)
+
+
+def _calibrate(args: argparse.Namespace) -> int:
+    from trees.commands.calibrate import run
+
+    return run(args)
+
+
 def _validate(args: argparse.Namespace) -> int:
     from trees.spec import parse_tree_file
 
@@ -144,14 +156,24 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(handler=_show)
 
     p = sub.add_parser("detect", help="the Board Detector alone, against ground truth")
-    p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--report", metavar="FILE.json")
-    p.set_defaults(handler=_not_implemented)
+    p.add_argument("--seed", type=int, default=0, help="world seed (board pose, noise)")
+    p.add_argument(
+        "--method", choices=["paper", "refined"], default=None, help="default: detector.yaml"
+    )
+    p.add_argument("--report", metavar="FILE.json", help="write the errors and time as JSON")
+    p.set_defaults(handler=_detect)
 
     p = sub.add_parser("calibrate", help="hand-eye calibration in simulation")
-    p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--out", metavar="FILE", default=None, help="hand_eye.yaml to write")
-    p.set_defaults(handler=_not_implemented)
+    p.add_argument("--seed", type=int, default=0, help="world seed (target pose, views, noise)")
+    p.add_argument("--out", metavar="FILE", default=None, help="default: configs/hand_eye.yaml")
+    p.add_argument("--poses", type=int, default=None, help="views (default: hand_eye.yaml)")
+    p.add_argument(
+        "--method",
+        choices=["tsai", "park", "horaud", "andreff", "daniilidis"],
+        default=None,
+        help="solver whose result is written (default: hand_eye.yaml, tsai)",
+    )
+    p.set_defaults(handler=_calibrate)
 
     p = sub.add_parser("sim", help="render or view the simulated scene")
     p.add_argument("--seed", type=int, default=0)

@@ -1,0 +1,119 @@
+"""`rgc detect`: the Board Detector alone on a seeded board, against the simulator's truth.
+
+Places the board (seed), moves the hand to the overhead pose of configs/detector.yaml,
+captures one RGB-D frame, detects the board with the calibrated mount of
+configs/hand_eye.yaml, prints and optionally writes (JSON) the translation and rotation
+error against the true pose and the detection time. Exit 0 on a detection, 1 if it failed.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from configs.errors import InputError
+from control.transforms import yaw_of
+
+EXIT_OK, EXIT_FAILED = 0, 1
+
+
+def pose_json(base_T: np.ndarray) -> dict[str, Any]:
+    """DESIGN.md's pose format: ``{"xyz": [m, m, m], "yaw_deg": d}``."""
+    return {
+        "xyz": [round(float(v), 6) for v in base_T[:3, 3]],
+        "yaw_deg": round(float(np.degrees(yaw_of(base_T))), 4),
+    }
+
+
+def _report_path(arg: str | None) -> Path | None:
+    if arg is None:
+        return None
+    path = Path(arg)
+    if not path.parent.exists():
+        raise InputError(f"{path}: folder {path.parent} does not exist")
+    return path
+
+
+def run(args: argparse.Namespace) -> int:
+    from control.executor import move_to_pose
+    from control.model import RobotModel
+    from control.motion_config import load_motion_config
+    from perception.board_detector import BoardDetector, DetectionError
+    from perception.detector_config import load_detector_config
+    from perception.geometry import pose_error
+    from perception.hand_eye_config import load_hand_eye
+    from sim.world import World
+
+    report_path = _report_path(args.report)
+    cfg = load_detector_config()
+    method = args.method or cfg.method
+    hand_eye = load_hand_eye()
+    detector = BoardDetector(cfg)
+    world = World(seed=args.seed)
+    try:
+        move_to_pose(world.robot, RobotModel(), cfg.overhead.T, load_motion_config())
+        frame = world.camera.capture()
+    finally:
+        world.close()
+    true_T = world.truth.base_T_board
+    mount_mm, mount_rad = pose_error(hand_eye.ee_T_cam.T, world.truth.ee_T_cam)
+    report: dict[str, Any] = {
+        "seed": args.seed,
+        "method": method,
+        "status": "SUCCESS",
+        "true_pose": pose_json(true_T),
+        "estimated_pose": None,
+        "trans_error_mm": None,
+        "rot_error_deg": None,
+        "detection_time_s": None,
+        "n_matches": None,
+        "n_inliers": None,
+        "coverage": None,
+        "hand_eye": {
+            "method": hand_eye.result.method,
+            "mount_error_mm": round(mount_mm * 1e3, 4),
+            "mount_error_deg": round(float(np.degrees(mount_rad)), 5),
+        },
+        "failure": None,
+    }
+    try:
+        det = detector.detect(frame, hand_eye.ee_T_cam.T, method)
+    except DetectionError as exc:
+        report["status"] = "FAILURE"
+        report["failure"] = {"reason": exc.reason.value, "message": str(exc)}
+        print(f"FAILURE: seed {args.seed}, method {method}: {exc}")
+        _write(report_path, report)
+        return EXIT_FAILED
+    trans, rot = pose_error(det.base_T_board, true_T)
+    report.update(
+        estimated_pose=pose_json(det.base_T_board),
+        trans_error_mm=round(trans * 1e3, 4),
+        rot_error_deg=round(float(np.degrees(rot)), 5),
+        detection_time_s=round(det.time_s, 5),
+        n_matches=det.n_matches,
+        n_inliers=det.n_inliers,
+        coverage=round(det.coverage, 4),
+    )
+    print(
+        f"SUCCESS: seed {args.seed}, method {method}: board at "
+        f"{np.round(det.base_T_board[:3, 3], 4).tolist()} m, yaw "
+        f"{report['estimated_pose']['yaw_deg']:.2f} deg (true "
+        f"{np.round(true_T[:3, 3], 4).tolist()} m, {report['true_pose']['yaw_deg']:.2f} deg)"
+    )
+    print(
+        f"  error {report['trans_error_mm']:.2f} mm, {report['rot_error_deg']:.3f} deg; "
+        f"detection {det.time_s * 1e3:.0f} ms; {det.n_inliers}/{det.n_matches} inliers, "
+        f"coverage {det.coverage:.0%}"
+    )
+    _write(report_path, report)
+    return EXIT_OK
+
+
+def _write(path: Path | None, report: dict[str, Any]) -> None:
+    if path is not None:
+        path.write_text(json.dumps(report, indent=2) + "\n")
+        print(f"wrote {path}")

@@ -1,0 +1,43 @@
+# The key: grasp it in its holder, insert it in the lock with Algorithm 1 (RetryAdaptPose
+# around a PCAC insertion with wiggle), turn it 90 deg, let go.
+# Runnable alone: `rgc run trees/tasks/key.yaml` locates the board and starts the trial
+# (blue button) first, so the judge latches the key switch.
+include: [buttons.yaml]
+main: key_alone
+trees:
+  key:
+    root:
+      sequence:
+        name: key
+        children:
+          - GripperMove: {name: open, params: {width: 0.03}}
+          # the grip is symmetric; keep room on the wrist for the 90 deg turn to come
+          - MoveToTaskPose:
+              name: over key
+              params: {task: key, height: 0.06, symmetric: true, wrist_room_deg: -100.0}
+          - MoveLinear: {name: down to key, params: {axis: z, frame: board, distance: -0.06}}
+          - Grasp: {name: grasp key, params: {width: 0.003, force: 30.0, eps: 0.0025}}
+          - MoveLinear: {name: lift key, params: {axis: z, frame: board, distance: 0.06}}
+          - retry_adapt:
+              name: insert key (Algorithm 1)
+              params: {n_max: 5, delta: 0.0005, axis: x, pattern: alternating}
+              child:
+                sequence:
+                  name: attempt
+                  children:
+                    - MoveToTaskPose:
+                        name: pre-insertion
+                        params: {task: keyhole, height: 0.024, planned: false,
+                                 symmetric: true, wrist_room_deg: -100.0}
+                    - Insert: {name: insert, params: {pcac: insert_key, z_lim: 0.0235, t_lim: 6.0}}
+          # +90 deg about the board normal = -90 deg about the hand z, which points down
+          - Turn: {name: turn key, params: {angle_deg: -90.0, torque: 0.3}}
+          - GripperMove: {name: release key, params: {width: 0.03}}
+          - MoveLinear: {name: retreat, params: {axis: z, frame: board, distance: 0.06}}
+  key_alone:
+    root:
+      sequence:
+        children:
+          - LocateBoard: {}
+          - subtree: {tree: press_button, params: {button: button_blue}}
+          - subtree: {tree: key}
