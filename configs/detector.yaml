@@ -1,0 +1,59 @@
+# Board Detector (paper Section III-C): SIFT + FLANN + homography + depth -> cam_T_board.
+# Loaded by perception.detector_config.load_detector_config into DetectorConfig.
+# SI units; angles in degrees only where the key says _deg.
+method: refined                 # paper | refined (the default: more accurate, see benchmarks/detector.py)
+
+# The hand pose (base frame, panda_hand_tcp) from which the board is looked for: the camera
+# about 0.70 m above the table's board area, its image x along base -y, so that the whole
+# placement region of configs/world.yaml is in view.
+overhead:
+  xyz: [0.50, 0.065, 0.68]      # m
+  rpy_deg: [180.0, 0.0, -90.0]  # roll, pitch, yaw (URDF): the hand looks straight down
+
+# The user's image of the top face (the paper's TaskBoard.png) and its printed size. It must
+# agree with configs/taskboard.yaml `image` (a test checks it).
+reference:
+  image: taskboard.png
+  size_m: [0.32, 0.22]          # m: along the image's width (board +x), height (board -y)
+  scale: 0.5                    # resize before SIFT: the print is ~280 px wide in the live view
+
+sift:
+  features: 0                   # 0 = keep all
+  octave_layers: 3
+  contrast_threshold: 0.04
+  edge_threshold: 10.0
+  sigma: 1.6
+
+match:                          # FLANN k-d tree + Lowe's ratio test
+  trees: 5
+  checks: 32
+  ratio: 0.75
+  min_matches: 25               # fewer: "no board in view"
+
+ransac:                         # cv2.findHomography, print (m) -> live image (px)
+  estimator: ransac             # ransac | magsac
+  reprojection_px: 3.0
+  confidence: 0.999
+  max_iterations: 5000
+  min_inliers: 20               # fewer: "too few matches"
+  min_coverage: 0.6             # inliers' convex hull / print area; less: "partial view"
+
+depth:
+  window_px: 6                  # half window: the median of a 13 x 13 patch per point
+  min_valid: 0.3                # fraction of the window that must hold valid depth
+  min_range: 0.1                # m
+  max_range: 3.0                # m
+
+paper:                          # the three reference points on the print, board frame
+  centre_m: [0.0, 0.0]          # the print's centre = the board origin
+  axis_m: [0.10, -0.09]         # m: the x point at +0.10 on x, the y point at -0.09 on y
+                                # (clear of the holes and parts; negative: on the -y axis)
+
+refined:
+  plane_points: print           # print: all depth pixels on the print | inliers: only the inliers' pixels
+  margin_m: 0.01                # m, depth pixels taken inside the print shrunk by this
+  max_depth_samples: 6000
+  plane_iterations: 100
+  plane_threshold: 0.007        # m at 1 m depth (2 sigma of the D435i), scaled by z^2
+  point_threshold_m: 0.002      # m, inliers farther from the fit (on raised parts) dropped
+  min_plane_points: 200

@@ -1,0 +1,28 @@
+# The wrist camera's mount on the hand, ee_T_cam (ee = panda_hand_tcp; cam in OpenCV
+# convention: z forward, x right, y down), from a hand-eye calibration. Skills use THIS
+# mount in eq. (1), never the simulator's true one (configs/camera.yaml `mount`).
+# Written by `rgc calibrate`; `procedure` is read back and kept. SI units, degrees where the
+# key says _deg.
+ee_T_cam:
+  xyz: [0.0648911, -3.46e-05, -0.0600092]
+  quat_wxyz: [0.999999991, -4.9236e-05, 0.00012152, 8.953e-06]
+procedure:
+  target:
+    squares: [7, 5]
+    square_m: 0.04
+    marker_m: 0.03
+    dictionary: DICT_5X5_100
+    px_per_square: 128
+  target_xyz: [0.5, 0.0, 0.0]
+  poses: 20
+  distance_m: [0.3, 0.4]
+  tilt_deg: [10.0, 30.0]
+  roll_deg: 60.0
+  min_corners: 12
+  method: tsai
+result:
+  method: tsai
+  views: 20
+  seed: 0
+  spread_mm: 0.0749
+  spread_deg: 0.02559

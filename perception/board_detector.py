@@ -1,0 +1,412 @@
+"""The Board Detector: the task board's 6-D pose from one RGB-D frame (paper Section III-C).
+
+SIFT features of the live image are matched to the reference image of the board's top face
+(FLANN, Lowe's ratio test) and a homography from the print (board x, y in metres) to the live
+image is fitted by RANSAC. Then, by ``method``:
+
+- ``paper``: the print's centre and two points on its +x and +y axes are mapped into the live
+  image; their depths (median of the valid pixels around each) give three 3-D points; the
+  axes are their differences, z = x × y, and the nearest rotation to [x y z] is the board's
+  orientation; the centre point gives the translation.
+- ``refined``: a robust plane is fitted to the depth pixels inside the print (RANSAC then
+  least squares, so parts standing on the board and holes fall out), giving the board's
+  normal and distance; the rays of all homography inliers are cut with that plane and a
+  rigid in-plane fit (2-D Kabsch) of the reference points to those cuts gives the in-plane
+  rotation and the translation, with inliers on raised parts rejected and refitted.
+
+Both give ``cam_T_board``; the pose in the base frame is the paper's eq. (1),
+``base_T_board = base_T_ee (at capture) @ ee_T_cam (calibrated) @ cam_T_board``.
+A failure raises ``DetectionError`` with a ``reason`` a skill can act on (move and retry).
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from enum import StrEnum
+
+import cv2
+import numpy as np
+from numpy.typing import NDArray
+
+from configs.errors import AssetError, RgcError
+from perception.detector_config import DetectorConfig, Method
+from perception.geometry import (
+    Plane,
+    backproject,
+    fit_plane,
+    nearest_rotation,
+    polygon_area,
+    procrustes_2d,
+    rays,
+    valid_depth,
+    window_depth,
+)
+from perception.interfaces import RgbdFrame
+
+Arr = NDArray[np.float64]
+
+
+class Reason(StrEnum):
+    """Why a detection failed; each suggests what the caller can do about it."""
+
+    NO_BOARD = "no_board"  # hardly a feature of the print in view: look elsewhere
+    TOO_FEW_MATCHES = "too_few_matches"  # matches disagree: blur, glare, a poor view
+    DEGENERATE_HOMOGRAPHY = "degenerate_homography"  # mirrored, collapsed or wild fit
+    PARTIAL_VIEW = "partial_view"  # the print is half occluded or out of view: re-centre
+    INVALID_DEPTH = "invalid_depth"  # no usable depth where the print is: move, retry
+
+
+class DetectionError(RgcError):
+    """The board could not be localised in this frame.
+
+    Attributes:
+        reason: the cause, a ``Reason``.
+        estimate: a rough ``base_T_board`` from the homography when one exists (for a
+            partial view: where to look again), else ``None``.
+    """
+
+    def __init__(self, reason: Reason, message: str, estimate: Arr | None = None) -> None:
+        self.reason = reason
+        self.estimate = estimate
+        super().__init__(f"board detection failed ({reason.value}): {message}")
+
+
+@dataclass(frozen=True)
+class Detection:
+    """One localisation of the task board.
+
+    Attributes:
+        base_T_board: board frame B_tb in the robot base (eq. 1), m.
+        cam_T_board: board frame in the camera frame, m.
+        method: ``paper`` or ``refined``.
+        n_matches: SIFT matches that passed the ratio test.
+        n_inliers: matches consistent with the homography.
+        coverage: fraction of the print's area spanned by the inliers (convex hull).
+        time_s: wall time of ``detect``, s.
+        homography: 3x3, print (board x, y in m) to live image pixels.
+        live_px: inlier keypoints in the live image (N, 2), px.
+        board_xy: the same keypoints on the print, board frame (N, 2), m.
+    """
+
+    base_T_board: Arr
+    cam_T_board: Arr
+    method: Method
+    n_matches: int
+    n_inliers: int
+    coverage: float
+    time_s: float
+    homography: Arr
+    live_px: Arr
+    board_xy: Arr
+
+
+class BoardDetector:
+    """Localises the task board in RGB-D frames against the reference image.
+
+    Args:
+        config: configs/detector.yaml; its reference image is read and its SIFT features
+            computed once, here.
+
+    Raises:
+        AssetError: the reference image cannot be read or has no features.
+    """
+
+    def __init__(self, config: DetectorConfig) -> None:
+        self.config = config
+        s = config.sift
+        self._sift = cv2.SIFT_create(
+            nfeatures=s.features,
+            nOctaveLayers=s.octave_layers,
+            contrastThreshold=s.contrast_threshold,
+            edgeThreshold=s.edge_threshold,
+            sigma=s.sigma,
+            # OpenCV's default upscaling (pixel x to 2x + 0.5) puts every keypoint 0.25 px
+            # right of and below its true place: 0.3 mm on the board at 0.7 m.
+            enable_precise_upscale=True,
+        )
+        m = config.match
+        self._matcher = cv2.FlannBasedMatcher(
+            {"algorithm": 1, "trees": m.trees},  # FLANN_INDEX_KDTREE
+            {"checks": m.checks},
+        )
+        self._load_reference()
+
+    def _load_reference(self) -> None:
+        path = self.config.reference_path
+        img = cv2.imread(str(path), cv2.IMREAD_GRAYSCALE)
+        if img is None:
+            raise AssetError(f"cannot read the reference image {path}")
+        h, w = img.shape
+        scale = self.config.reference.scale
+        if scale < 1.0:
+            img = cv2.resize(img, None, fx=scale, fy=scale, interpolation=cv2.INTER_AREA)
+        kps, desc = self._sift.detectAndCompute(img, None)
+        if desc is None or len(kps) < self.config.match.min_matches:
+            raise AssetError(f"the reference image {path} has too few SIFT features")
+        sh, sw = img.shape
+        px = np.array([k.pt for k in kps], dtype=float)
+        # Pixel centres sit at integer coordinates: texture coordinate 0..1 spans -0.5..n-0.5.
+        tu = (px[:, 0] + 0.5) / sw
+        tv = (px[:, 1] + 0.5) / sh
+        sx, sy = self.config.reference.size_m
+        self._ref_xy = np.column_stack([(tu - 0.5) * sx, (0.5 - tv) * sy])
+        self._ref_desc = desc.astype(np.float32)
+        self._matcher.add([self._ref_desc])
+        self._matcher.train()
+        self.reference_size_px = (w, h)
+        self.reference_features = len(kps)
+
+    # -- the pipeline --------------------------------------------------------------------
+    def detect(self, frame: RgbdFrame, ee_T_cam: Arr, method: Method | None = None) -> Detection:
+        """The board's pose in ``frame``.
+
+        Args:
+            frame: an RGB-D capture with the hand pose at capture time.
+            ee_T_cam: the CALIBRATED camera mount (configs/hand_eye.yaml).
+            method: ``paper`` or ``refined``; the config's default if ``None``.
+        Raises:
+            DetectionError: with the reason (no board, too few matches, degenerate
+                homography, partial view, invalid depth).
+        """
+        t0 = time.perf_counter()
+        method = method or self.config.method
+        K = frame.intrinsics.K
+        live_px, board_xy, n_matches = self._match(frame.rgb)
+        H, inl = self._homography(live_px, board_xy, n_matches)
+        live_px, board_xy = live_px[inl], board_xy[inl]
+        rough = self._rough_pose(H, K, frame, ee_T_cam)
+        self._check_homography(H, frame, rough)
+        coverage = self._coverage(board_xy)
+        if coverage < self.config.ransac.min_coverage:
+            raise DetectionError(
+                Reason.PARTIAL_VIEW,
+                f"the {len(board_xy)} inliers span {coverage:.0%} of the print (at least "
+                f"{self.config.ransac.min_coverage:.0%} needed): the board is partly occluded "
+                "or out of view",
+                rough,
+            )
+        if method == "paper":
+            cam_T_board = self._paper(H, K, frame.depth)
+        elif method == "refined":
+            cam_T_board = self._refined(H, K, frame.depth, live_px, board_xy)
+        else:
+            raise ValueError(f"unknown method {method!r}; expected 'paper' or 'refined'")
+        base_T_board = frame.base_T_ee @ ee_T_cam @ cam_T_board
+        return Detection(
+            base_T_board=base_T_board,
+            cam_T_board=cam_T_board,
+            method=method,
+            n_matches=n_matches,
+            n_inliers=len(board_xy),
+            coverage=coverage,
+            time_s=time.perf_counter() - t0,
+            homography=H,
+            live_px=live_px,
+            board_xy=board_xy,
+        )
+
+    def _match(self, rgb: NDArray[np.uint8]) -> tuple[Arr, Arr, int]:
+        """Ratio-test matches: live pixels and the matched reference points on the print."""
+        gray = cv2.cvtColor(rgb, cv2.COLOR_RGB2GRAY)
+        kps, desc = self._sift.detectAndCompute(gray, None)
+        need = self.config.match.min_matches
+        if desc is None or len(kps) < 2:
+            raise DetectionError(
+                Reason.NO_BOARD, f"no features in the image (at least {need} matches needed)"
+            )
+        pairs = self._matcher.knnMatch(desc.astype(np.float32), k=2)
+        ratio = self.config.match.ratio
+        good = [p[0] for p in pairs if len(p) == 2 and p[0].distance < ratio * p[1].distance]
+        if len(good) < need:
+            raise DetectionError(
+                Reason.NO_BOARD,
+                f"no board in view: {len(good)} features match the reference "
+                f"(at least {need} needed)",
+            )
+        live = np.array([kps[g.queryIdx].pt for g in good], dtype=float)
+        ref = self._ref_xy[[g.trainIdx for g in good]]
+        return live, ref, len(good)
+
+    def _homography(self, live_px: Arr, board_xy: Arr, n_matches: int) -> tuple[Arr, NDArray]:
+        r = self.config.ransac
+        flag = cv2.USAC_MAGSAC if r.estimator == "magsac" else cv2.RANSAC
+        H, mask = cv2.findHomography(
+            board_xy.astype(np.float64),
+            live_px.astype(np.float64),
+            flag,
+            ransacReprojThreshold=r.reprojection_px,
+            maxIters=r.max_iterations,
+            confidence=r.confidence,
+        )
+        n_in = 0 if mask is None else int(mask.sum())
+        if H is None or n_in < r.min_inliers:
+            raise DetectionError(
+                Reason.TOO_FEW_MATCHES,
+                f"only {n_in} of {n_matches} matches agree on one homography "
+                f"(at least {r.min_inliers} needed)",
+            )
+        return H, mask.ravel().astype(bool)
+
+    def _print_corners(self, margin: float = 0.0) -> Arr:
+        sx, sy = self.config.reference.size_m
+        hx, hy = sx / 2 - margin, sy / 2 - margin
+        return np.array([[-hx, -hy], [hx, -hy], [hx, hy], [-hx, hy]])
+
+    def _check_homography(self, H: Arr, frame: RgbdFrame, rough: Arr | None) -> None:
+        """Reject fits that no view of a flat print from its front side can produce."""
+
+        def fail(why: str) -> None:
+            raise DetectionError(Reason.DEGENERATE_HOMOGRAPHY, why, rough)
+
+        if not np.all(np.isfinite(H)):
+            fail("the homography is not finite")
+        corners = np.column_stack([self._print_corners(), np.ones(4)]) @ H.T
+        if np.any(corners[:, 2] * np.sign(H[2, 2]) <= 0):
+            fail("the print would reach behind the camera")
+        px = corners[:, :2] / corners[:, 2:]
+        # Seen from its front, the print's +x then +y turn clockwise in the image (v down).
+        edges = np.roll(px, -1, axis=0) - px
+        turns = (
+            edges[:, 0] * np.roll(edges, -1, axis=0)[:, 1]
+            - edges[:, 1] * np.roll(edges, -1, axis=0)[:, 0]
+        )
+        if not np.all(turns < 0):
+            fail("the print maps to a mirrored or self-crossing quadrilateral")
+        w, h = frame.intrinsics.width, frame.intrinsics.height
+        area = polygon_area(px)
+        if area < 1e-3 * w * h:
+            fail(f"the print would cover only {area:.0f} px²")
+        if area > 25.0 * w * h:
+            fail(f"the print would cover {area / (w * h):.0f} images")
+
+    def _coverage(self, board_xy: Arr) -> float:
+        if len(board_xy) < 3:
+            return 0.0
+        hull = cv2.convexHull(board_xy.astype(np.float32)).reshape(-1, 2)
+        sx, sy = self.config.reference.size_m
+        return polygon_area(hull.astype(float)) / (sx * sy)
+
+    def _rough_pose(self, H: Arr, K: Arr, frame: RgbdFrame, ee_T_cam: Arr) -> Arr | None:
+        """``base_T_board`` from the homography alone (no depth): a hint for a retry."""
+        try:
+            M = np.linalg.solve(K, H)
+            s = 2.0 / (np.linalg.norm(M[:, 0]) + np.linalg.norm(M[:, 1]))
+            if M[2, 2] * s < 0:
+                s = -s
+            r1, r2 = M[:, 0] * s, M[:, 1] * s
+            R = nearest_rotation(np.column_stack([r1, r2, np.cross(r1, r2)]))
+            T = np.eye(4)
+            T[:3, :3], T[:3, 3] = R, M[:, 2] * s
+            out = frame.base_T_ee @ ee_T_cam @ T
+            return out if np.all(np.isfinite(out)) else None
+        except np.linalg.LinAlgError:
+            return None
+
+    # -- the paper's method --------------------------------------------------------------
+    def _paper(self, H: Arr, K: Arr, depth: NDArray[np.float32]) -> Arr:
+        p = self.config.paper
+        cx, cy = p.centre_m
+        ax, ay = p.axis_m
+        board = np.array([[cx, cy], [cx + ax, cy], [cx, cy + ay]])
+        img = cv2.perspectiveTransform(board.reshape(-1, 1, 2), H).reshape(-1, 2)
+        d = self.config.depth
+        pts = []
+        for name, (u, v) in zip(("centre", "+x", "+y"), img, strict=True):
+            z, frac = window_depth(depth, u, v, d.window_px, d.min_range, d.max_range)
+            if not np.isfinite(z) or frac < d.min_valid:
+                raise DetectionError(
+                    Reason.INVALID_DEPTH,
+                    f"no valid depth at the print's {name} point (pixel {u:.0f}, {v:.0f}): "
+                    f"{frac:.0%} of the window valid, at least {d.min_valid:.0%} needed",
+                )
+            pts.append(backproject(K, [[u, v]], [z])[0])
+        pc, px, py = pts
+        x_axis = (px - pc) * np.sign(ax)
+        y_axis = (py - pc) * np.sign(ay)
+        z_axis = np.cross(x_axis, y_axis)
+        M = np.column_stack([v / np.linalg.norm(v) for v in (x_axis, y_axis, z_axis)])
+        R = nearest_rotation(M)
+        T = np.eye(4)
+        T[:3, :3] = R
+        T[:3, 3] = pc - R @ np.array([cx, cy, 0.0])
+        return T
+
+    # -- the refined method --------------------------------------------------------------
+    def _print_depth_points(self, H: Arr, K: Arr, depth: NDArray[np.float32]) -> Arr:
+        """3-D points of valid depth pixels inside the print (shrunk by the margin)."""
+        r, d = self.config.refined, self.config.depth
+        quad = cv2.perspectiveTransform(
+            self._print_corners(r.margin_m).reshape(-1, 1, 2), H
+        ).reshape(-1, 2)
+        h, w = depth.shape
+        mask = np.zeros((h, w), np.uint8)
+        cv2.fillConvexPoly(mask, np.round(quad).astype(np.int32), 1)
+        mask &= valid_depth(depth, d.min_range, d.max_range).astype(np.uint8)
+        v, u = np.nonzero(mask)
+        if len(u) > r.max_depth_samples:
+            step = len(u) / r.max_depth_samples
+            idx = (np.arange(r.max_depth_samples) * step).astype(int)
+            u, v = u[idx], v[idx]
+        uv = np.column_stack([u, v]).astype(float)
+        return backproject(K, uv, depth[v, u])
+
+    def _inlier_depth_points(self, K: Arr, depth: NDArray[np.float32], live_px: Arr) -> Arr:
+        """3-D points of the inliers' own pixels, where their depth is valid."""
+        d = self.config.depth
+        h, w = depth.shape
+        uv = np.round(live_px).astype(int)
+        uv = uv[(uv[:, 0] >= 0) & (uv[:, 0] < w) & (uv[:, 1] >= 0) & (uv[:, 1] < h)]
+        z = depth[uv[:, 1], uv[:, 0]]
+        ok = valid_depth(z, d.min_range, d.max_range)
+        return backproject(K, uv[ok].astype(float), z[ok])
+
+    def _refined(
+        self, H: Arr, K: Arr, depth: NDArray[np.float32], live_px: Arr, board_xy: Arr
+    ) -> Arr:
+        r = self.config.refined
+        if r.plane_points == "print":
+            pts = self._print_depth_points(H, K, depth)
+        else:
+            pts = self._inlier_depth_points(K, depth, live_px)
+        if len(pts) < r.min_plane_points:
+            raise DetectionError(
+                Reason.INVALID_DEPTH,
+                f"only {len(pts)} valid depth pixels on the print "
+                f"(at least {r.min_plane_points} needed)",
+            )
+        z = float(np.median(pts[:, 2]))
+        rng = np.random.default_rng(0)  # deterministic: same frame, same pose
+        plane, on = fit_plane(pts, r.plane_threshold * z * z, r.plane_iterations, rng)
+        if on.sum() < r.min_plane_points:
+            raise DetectionError(
+                Reason.INVALID_DEPTH,
+                f"only {int(on.sum())} depth pixels lie on one plane "
+                f"(at least {r.min_plane_points} needed)",
+            )
+        return self._in_plane_fit(plane, K, live_px, board_xy)
+
+    def _in_plane_fit(self, plane: Plane, K: Arr, live_px: Arr, board_xy: Arr) -> Arr:
+        """Cut the inliers' rays with the plane; fit the print's points to the cuts in 2-D."""
+        n = plane.normal
+        # A basis of the plane: e1 along the camera's x projected on it, e2 = n × e1.
+        e1 = np.array([1.0, 0.0, 0.0]) - n[0] * n
+        e1 /= np.linalg.norm(e1)
+        e2 = np.cross(n, e1)
+        E = np.column_stack([e1, e2, n])
+        origin = -plane.offset * n  # the plane's point nearest to the camera
+        cuts = plane.intersect(rays(K, live_px))
+        q = (cuts - origin) @ E[:, :2]
+        keep = np.ones(len(q), dtype=bool)
+        for _ in range(3):
+            R2, t2 = procrustes_2d(board_xy[keep], q[keep])
+            res = np.linalg.norm(board_xy @ R2.T + t2 - q, axis=1)
+            new = res < self.config.refined.point_threshold_m
+            if new.sum() < self.config.ransac.min_inliers or np.array_equal(new, keep):
+                break
+            keep = new
+        R = E @ np.block([[R2, np.zeros((2, 1))], [np.zeros((1, 2)), np.ones((1, 1))]])
+        T = np.eye(4)
+        T[:3, :3] = R
+        T[:3, 3] = origin + E[:, :2] @ t2
+        return T
