@@ -46,8 +46,8 @@ tasks:
     force: {z: 3.0, rz: 0.25}
   insert_plug:
     stiffness: {z: 0.0}
-    force: {z: 12.0}
-    wiggle: {enabled: true, frequency_hz: 2.0, amplitude_deg: 1.0}
+    force: {z: 8.0}
+    wiggle: {enabled: true, frequency_hz: 2.0, amplitude_deg: 1.5}
   pull_out:
     stiffness: {z: 0.0}
     force: {z: -15.0}

@@ -13,9 +13,10 @@ tasks:
   # key fully in the lock (its tip 20 mm deep, on the keyway floor)
   key:           {xyz: [-0.125, -0.050, 0.013], rpy_deg: [180.0, 0.0, 0.0]}
   keyhole:       {xyz: [-0.055, -0.050, 0.013], rpy_deg: [180.0, 0.0, 0.0]}
-  # the plug's boot in the start port, and seated in the target port
-  plug_start:    {xyz: [-0.060, 0.065, 0.015], rpy_deg: [180.0, 0.0, 0.0]}
-  plug_target:   {xyz: [0.000, 0.065, 0.015], rpy_deg: [180.0, 0.0, 0.0]}
+  # the plug's boot (12 mm across, 7-23 mm above the face when seated), gripped with the
+  # pads' lower edge above the 14 mm body so that the whole pad height holds the boot
+  plug_start:    {xyz: [-0.060, 0.065, 0.0195], rpy_deg: [180.0, 0.0, 0.0]}
+  plug_target:   {xyz: [0.000, 0.065, 0.0195], rpy_deg: [180.0, 0.0, 0.0]}
   # the battery lid's lift tab (a fin across board y)
   battery_lid:   {xyz: [0.040, -0.054, 0.0372], rpy_deg: [180.0, 0.0, 0.0]}
   # the cells, gripped 9 mm below their tops, fingers along board x; the same grip seated

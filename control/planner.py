@@ -161,14 +161,18 @@ class Planner:
         q = np.fromiter((state[i] for i in range(N_ARM)), dtype=float, count=N_ARM)
         return not self.checker.in_collision(q, self.width)
 
-    def _check_endpoint(self, name: str, q: Vec) -> None:
-        if np.any(q < self.lo - 1e-9) or np.any(q > self.hi + 1e-9):
+    def _check_endpoint(self, name: str, q: Vec) -> Vec:
+        """Refuse an end outside the joint limits or in collision; an end inside the limits
+        but within the planning margin is moved onto the margin (a few mrad)."""
+        model = self.checker.model
+        if np.any(q < model.q_lower - 1e-9) or np.any(q > model.q_upper + 1e-9):
             raise PlanningError(f"the {name} configuration is outside the joint limits")
         pair = self.checker.colliding_pair(q, self.width)
         if pair is not None:
             raise PlanningError(
                 f"the {name} configuration is in collision: {pair[0]} with {pair[1]}"
             )
+        return np.clip(q, self.lo, self.hi)
 
     def plan(self, q_start: Vec, q_goal: Vec, *, seed: int = 0, width: float = 0.08) -> PlannedPath:
         """A simplified collision-free path from ``q_start`` to ``q_goal``.
@@ -179,8 +183,8 @@ class Planner:
         self.width = width
         q_start = np.asarray(q_start, dtype=float)
         q_goal = np.asarray(q_goal, dtype=float)
-        self._check_endpoint("start", q_start)
-        self._check_endpoint("goal", q_goal)
+        q_start_in = self._check_endpoint("start", q_start)
+        q_goal_in = self._check_endpoint("goal", q_goal)
         checks0 = self.checker.checks
         t0 = time.perf_counter()
         ou.RNG.setSeed(int(seed) + 1)  # 0 is not a valid OMPL seed
@@ -200,8 +204,8 @@ class Planner:
         ss.setPlanner(planner)
         start, goal = space.allocState(), space.allocState()
         for i in range(N_ARM):
-            start[i] = float(q_start[i])
-            goal[i] = float(q_goal[i])
+            start[i] = float(q_start_in[i])
+            goal[i] = float(q_goal_in[i])
         ss.setStartAndGoalStates(start, goal)
         solved = ss.solve(self.params.timeout)
         if not ss.haveExactSolutionPath():

@@ -284,6 +284,9 @@ class EthernetConfig:
         seated_depth_tol: a plug counts as seated with its bottom this close to the floor (m).
         seated_lateral_tol: and its axis this close to the port's (m).
         rgba, boot_rgba: colours.
+        nose_height, nose_inset: the lead-in chamfer at the body's front (a real RJ45 plug's
+            nose tapers): over its lowest ``nose_height`` the body narrows by ``nose_inset`` on
+            every side (m), so a plug up to about that far off the port's axis is guided in.
     """
 
     start_xy: XY = field(metadata=ONBOARD)
@@ -299,10 +302,16 @@ class EthernetConfig:
     seated_lateral_tol: float = field(metadata=POS)
     rgba: RGBA = field(metadata=UNIT)
     boot_rgba: RGBA = field(metadata=UNIT)
+    nose_height: float = field(default=0.0025, metadata=POS)
+    nose_inset: float = field(default=0.0012, metadata=NONNEG)
 
     def __post_init__(self) -> None:
         if not self.depth < self.body_size[2]:
             raise ValueError("ethernet.depth must be less than body_size[2] (the plug sticks out)")
+        if not self.nose_height < self.body_size[2] / 2:
+            raise ValueError("ethernet.nose_height must be less than half the body's height")
+        if not 2 * self.nose_inset < min(self.body_size[:2]):
+            raise ValueError("ethernet.nose_inset is too large for the body")
 
 
 @dataclass(frozen=True)

@@ -13,6 +13,7 @@ import math
 import mujoco
 import numpy as np
 
+from sim.physics import set_contact_group
 from sim.taskboard_config import TaskBoardConfig
 from sim.taskboard_geoms import box, cylinder, pose_of, quat_z, share_mass, translation
 from sim.taskboard_layout import cell_rest_centre, key_rest_tip, port_floor
@@ -63,17 +64,43 @@ def add_plug(spec: mujoco.MjSpec, cfg: TaskBoardConfig, world_T_board: np.ndarra
     body = _free_body(spec, "plug", world_T_board, port_floor(cfg, e.start_xy))
     px, py, pz = e.body_size
     ux, uy, uz = e.boot_size
-    plug = box(body, "plug_body", (0, 0, pz / 2), (px / 2, py / 2, pz / 2), "object", e.rgba,
-               friction=e.friction, condim=e.condim)  # fmt: skip
+    nh, ni = e.nose_height, e.nose_inset
+    plug = box(body, "plug_body", (0, 0, nh + (pz - nh) / 2), (px / 2, py / 2, (pz - nh) / 2),
+               "object", e.rgba, friction=e.friction, condim=e.condim)  # fmt: skip
     boot = box(body, "plug_boot", (0, 0, pz + uz / 2), (ux / 2, uy / 2, uz / 2), "object",
                e.boot_rgba, friction=e.friction, condim=e.condim)  # fmt: skip
-    share_mass([plug, boot], e.mass)
+    nose = _frustum(spec, body, "plug_nose", (px, py), (px - 2 * ni, py - 2 * ni), nh)
+    nose.rgba = list(e.rgba)
+    nose.friction = list(e.friction)
+    nose.condim = e.condim
+    share_mass([plug, boot], e.mass * (1.0 - nh / (pz + uz)))
+    nose.mass = e.mass * nh / (pz + uz)
     # gold contacts on the -y face and the latch on the +y face (visual only)
     box(body, "plug_contacts", (0, -py / 2 - 0.0001, 0.3 * pz), (0.4 * px, 0.0001, 0.25 * pz),
         None, GOLD)  # fmt: skip
     box(body, "plug_latch", (0, py / 2 + 0.0001, 0.6 * pz), (0.25 * px, 0.0001, 0.3 * pz), None,
         e.boot_rgba)  # fmt: skip
     body.add_site(name="plug_grasp", pos=[0, 0, pz + uz / 2], size=[0.002, 0.002, 0.002])
+
+
+def _frustum(
+    spec: mujoco.MjSpec,
+    body: mujoco.MjsBody,
+    name: str,
+    top: tuple[float, float],
+    bottom: tuple[float, float],
+    height: float,
+) -> mujoco.MjsGeom:
+    """A convex truncated pyramid from z = 0 (``bottom`` x, y sizes) to ``height`` (``top``)."""
+    (tx, ty), (bx, by) = top, bottom
+    verts = []
+    for (sx, sy), z in (((bx, by), 0.0), ((tx, ty), height)):
+        for cx, cy in ((-1, -1), (1, -1), (1, 1), (-1, 1)):
+            verts += [cx * sx / 2, cy * sy / 2, z]
+    spec.add_mesh(name=f"{name}_mesh", uservert=verts)
+    geom = body.add_geom(name=name, type=mujoco.mjtGeom.mjGEOM_MESH, meshname=f"{name}_mesh")
+    set_contact_group(geom, "object")
+    return geom
 
 
 def add_cells(spec: mujoco.MjSpec, cfg: TaskBoardConfig, world_T_board: np.ndarray) -> None:

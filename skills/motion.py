@@ -26,6 +26,7 @@ OFFSET_PORT = PortInformation(
     data_type=np.ndarray, required=False, description="task-frame offset [x, y, z], m"
 )
 _SETTLED_SPEED = 0.02  # rad/s: the arm counts as stopped
+_SETTLED_ERROR = 2e-4  # rad from the final set point on every joint (~0.1 mm at the hand)
 
 
 def previous_user_torque(skill: Skill) -> np.ndarray:
@@ -64,7 +65,13 @@ class _JointMotion(Skill):
         ctx.robot.set_controller(self.jtc)
 
     def step(self) -> Status:
-        if self.jtc.done and np.max(np.abs(self.ctx.robot.state().dq)) < _SETTLED_SPEED:
+        # settled: the trajectory played, the arm still and on its final set point (a
+        # following contact skill starts its impedance where the hand is, so it must be there)
+        if (
+            self.jtc.done
+            and np.max(np.abs(self.ctx.robot.state().dq)) < _SETTLED_SPEED
+            and np.max(np.abs(self.jtc.tracking_error)) < _SETTLED_ERROR
+        ):
             return Status.SUCCESS
         return Status.RUNNING
 
@@ -72,7 +79,7 @@ class _JointMotion(Skill):
         T = hand_pose(self)
         dp = float(np.linalg.norm(T[:3, 3] - self.goal_pose[:3, 3]))
         dr = rotation_angle(T[:3, :3].T @ self.goal_pose[:3, :3])
-        if dp > 0.002 or dr > np.radians(1.0):
+        if dp > 0.001 or dr > np.radians(0.5):
             return f"hand {dp * 1e3:.1f} mm and {np.degrees(dr):.2f} deg from the goal"
         return None
 
@@ -128,6 +135,7 @@ class MoveToTaskPose(_JointMotion):
         state = self.ctx.robot.state()
         model = self.ctx.model
         room = np.radians(p.wrist_room_deg)
+        R_now = model.fk(state.q, state.gripper_width)[:3, :3]
         best, reasons = None, []
         for pose in candidates:
             rng = np.random.default_rng(round(state.t * 1000))
@@ -139,11 +147,14 @@ class MoveToTaskPose(_JointMotion):
             if not model.q_lower[6] + 0.05 <= q[6] + room <= model.q_upper[6] - 0.05:
                 reasons.append(f"joint 7 at {q[6]:.2f} rad leaves no {p.wrist_room_deg:g} deg")
                 continue
-            if best is None or np.linalg.norm(q - state.q) < np.linalg.norm(best[0] - state.q):
-                best = (q, pose)
+            # the candidate turned least from the hand's present orientation: a part held in
+            # the fingers keeps its offset in the same direction from attempt to attempt
+            turn = rotation_angle(R_now.T @ pose[:3, :3])
+            if best is None or turn < best[2] - 1e-6:
+                best = (q, pose, turn)
         if best is None:
             raise SkillFailure("no reachable goal: " + "; ".join(reasons))
-        q_goal, self.goal_pose = best
+        q_goal, self.goal_pose, _ = best
         self._go(q_goal, board, p.planned)
 
 

@@ -1,0 +1,42 @@
+# The Ethernet plug: grasp its boot in the start port, pull it out, insert it in the target
+# port with Algorithm 1 (RetryAdaptPose around a PCAC insertion with wiggle), let go.
+# Runnable alone: `rgc run trees/tasks/plug.yaml` locates the board and starts the trial.
+include: [buttons.yaml]
+main: plug_alone
+trees:
+  plug:
+    root:
+      sequence:
+        name: plug
+        children:
+          - GripperMove: {name: open, params: {width: 0.03}}
+          - MoveToTaskPose:
+              name: over plug
+              params: {task: plug_start, height: 0.06, symmetric: true}
+          - MoveLinear: {name: down to plug, params: {axis: z, frame: board, distance: -0.06}}
+          - Grasp: {name: grasp plug, params: {width: 0.012, force: 40.0, eps: 0.002}}
+          - PullOut: {name: pull plug, params: {distance: 0.02, force: 15.0}}
+          - MoveLinear: {name: lift plug, params: {axis: z, frame: board, distance: 0.04}}
+          - retry_adapt:
+              name: insert plug (Algorithm 1)
+              params: {n_max: 7, delta: 0.0004, axis: x, pattern: alternating}
+              child:
+                sequence:
+                  name: attempt
+                  children:
+                    - MoveToTaskPose:
+                        name: pre-insertion
+                        params: {task: plug_target, height: 0.019, planned: false,
+                                 symmetric: true}
+                    - Insert:
+                        name: insert
+                        params: {pcac: insert_plug, z_lim: 0.0145, t_lim: 3.0}
+          - GripperMove: {name: release plug, params: {width: 0.03}}
+          - MoveLinear: {name: retreat, params: {axis: z, frame: board, distance: 0.06}}
+  plug_alone:
+    root:
+      sequence:
+        children:
+          - LocateBoard: {}
+          - subtree: {tree: press_button, params: {button: button_blue}}
+          - subtree: {tree: plug}
