@@ -4,15 +4,15 @@
 # Written by `rgc calibrate`; `procedure` is read back and kept. SI units, degrees where the
 # key says _deg.
 ee_T_cam:
-  xyz: [0.0648911, -3.46e-05, -0.0600092]
-  quat_wxyz: [0.999999991, -4.9236e-05, 0.00012152, 8.953e-06]
+  xyz: [0.0649374, -5.35e-05, -0.0598754]
+  quat_wxyz: [0.999999994, -7.2435e-05, 7.9206e-05, -2.4401e-05]
 procedure:
   target:
     squares: [7, 5]
     square_m: 0.04
     marker_m: 0.03
     dictionary: DICT_5X5_100
-    px_per_square: 128
+    px_per_square: 32
   target_xyz: [0.5, 0.0, 0.0]
   poses: 20
   distance_m: [0.3, 0.4]
@@ -24,5 +24,5 @@ result:
   method: tsai
   views: 20
   seed: 0
-  spread_mm: 0.0749
-  spread_deg: 0.02559
+  spread_mm: 0.0657
+  spread_deg: 0.02698

@@ -101,6 +101,35 @@ class Detection:
     board_xy: Arr
 
 
+def print_corners(size_m: tuple[float, float], margin: float = 0.0) -> Arr:
+    """The print's corners (4, 2) in the board frame, m, counter-clockwise from (-x, -y)."""
+    hx, hy = size_m[0] / 2 - margin, size_m[1] / 2 - margin
+    return np.array([[-hx, -hy], [hx, -hy], [hx, hy], [-hx, hy]])
+
+
+def homography_problem(H: Arr, size_m: tuple[float, float], width: int, height: int) -> str | None:
+    """Why the homography (print, m -> image, px) cannot come from a view of the print's
+    front, or ``None`` if it can: not finite, the print behind the camera, mirrored or
+    self-crossing, or an absurd size in a ``width`` x ``height`` image."""
+    if not np.all(np.isfinite(H)) or abs(np.linalg.det(H)) < 1e-300:
+        return "the homography is not finite or singular"
+    corners = np.column_stack([print_corners(size_m), np.ones(4)]) @ H.T
+    if np.any(corners[:, 2] * np.sign(corners[0, 2]) <= 0):
+        return "the print would reach behind the camera"
+    px = corners[:, :2] / corners[:, 2:]
+    # Seen from its front, the print's +x then +y turn clockwise in the image (v down).
+    e = np.roll(px, -1, axis=0) - px
+    f = np.roll(e, -1, axis=0)
+    if not np.all(e[:, 0] * f[:, 1] - e[:, 1] * f[:, 0] < 0):
+        return "the print maps to a mirrored or self-crossing quadrilateral"
+    area = polygon_area(px)
+    if area < 1e-3 * width * height:
+        return f"the print would cover only {area:.0f} px²"
+    if area > 25.0 * width * height:
+        return f"the print would cover {area / (width * height):.0f} images"
+    return None
+
+
 class BoardDetector:
     """Localises the task board in RGB-D frames against the reference image.
 
@@ -175,8 +204,11 @@ class BoardDetector:
         live_px, board_xy, n_matches = self._match(frame.rgb)
         H, inl = self._homography(live_px, board_xy, n_matches)
         live_px, board_xy = live_px[inl], board_xy[inl]
+        w, h = frame.intrinsics.width, frame.intrinsics.height
+        problem = homography_problem(H, self.config.reference.size_m, w, h)
+        if problem is not None:
+            raise DetectionError(Reason.DEGENERATE_HOMOGRAPHY, problem)
         rough = self._rough_pose(H, K, frame, ee_T_cam)
-        self._check_homography(H, frame, rough)
         coverage = self._coverage(board_xy)
         if coverage < self.config.ransac.min_coverage:
             raise DetectionError(
@@ -213,7 +245,8 @@ class BoardDetector:
         need = self.config.match.min_matches
         if desc is None or len(kps) < 2:
             raise DetectionError(
-                Reason.NO_BOARD, f"no features in the image (at least {need} matches needed)"
+                Reason.NO_BOARD,
+                f"no board in view: no features in the image ({need} matches needed)",
             )
         pairs = self._matcher.knnMatch(desc.astype(np.float32), k=2)
         ratio = self.config.match.ratio
@@ -247,38 +280,6 @@ class BoardDetector:
                 f"(at least {r.min_inliers} needed)",
             )
         return H, mask.ravel().astype(bool)
-
-    def _print_corners(self, margin: float = 0.0) -> Arr:
-        sx, sy = self.config.reference.size_m
-        hx, hy = sx / 2 - margin, sy / 2 - margin
-        return np.array([[-hx, -hy], [hx, -hy], [hx, hy], [-hx, hy]])
-
-    def _check_homography(self, H: Arr, frame: RgbdFrame, rough: Arr | None) -> None:
-        """Reject fits that no view of a flat print from its front side can produce."""
-
-        def fail(why: str) -> None:
-            raise DetectionError(Reason.DEGENERATE_HOMOGRAPHY, why, rough)
-
-        if not np.all(np.isfinite(H)):
-            fail("the homography is not finite")
-        corners = np.column_stack([self._print_corners(), np.ones(4)]) @ H.T
-        if np.any(corners[:, 2] * np.sign(H[2, 2]) <= 0):
-            fail("the print would reach behind the camera")
-        px = corners[:, :2] / corners[:, 2:]
-        # Seen from its front, the print's +x then +y turn clockwise in the image (v down).
-        edges = np.roll(px, -1, axis=0) - px
-        turns = (
-            edges[:, 0] * np.roll(edges, -1, axis=0)[:, 1]
-            - edges[:, 1] * np.roll(edges, -1, axis=0)[:, 0]
-        )
-        if not np.all(turns < 0):
-            fail("the print maps to a mirrored or self-crossing quadrilateral")
-        w, h = frame.intrinsics.width, frame.intrinsics.height
-        area = polygon_area(px)
-        if area < 1e-3 * w * h:
-            fail(f"the print would cover only {area:.0f} px²")
-        if area > 25.0 * w * h:
-            fail(f"the print would cover {area / (w * h):.0f} images")
 
     def _coverage(self, board_xy: Arr) -> float:
         if len(board_xy) < 3:
@@ -337,7 +338,7 @@ class BoardDetector:
         """3-D points of valid depth pixels inside the print (shrunk by the margin)."""
         r, d = self.config.refined, self.config.depth
         quad = cv2.perspectiveTransform(
-            self._print_corners(r.margin_m).reshape(-1, 1, 2), H
+            print_corners(self.config.reference.size_m, r.margin_m).reshape(-1, 1, 2), H
         ).reshape(-1, 2)
         h, w = depth.shape
         mask = np.zeros((h, w), np.uint8)

@@ -62,16 +62,18 @@ class CharucoConfig:
         square_m: side of a square, m.
         marker_m: side of an ArUco marker inside a white square, m.
         dictionary: an OpenCV predefined dictionary, e.g. ``DICT_5X5_100``.
-        px_per_square: resolution of the printed (rendered) target; a power of two keeps
-            the square edges on texel edges of every mipmap level the renderer samples
-            (100 px left 0.2 px corner errors in tilted views, 128 px halves them).
+        px_per_square: resolution of the printed (rendered) target. Coarse enough that the
+            camera magnifies it (a texel spans 1.5-2 px at the calibration distances): the
+            renderer then interpolates the texture bilinearly, while minified textures go
+            through mipmaps whose box filters move corners by up to 0.2 px in tilted views
+            (measured: 32 px per square gives Tsai errors half those of 64-256 px).
     """
 
     squares: tuple[int, int] = field(default=(7, 5), metadata=bounds(lo=3))
     square_m: float = field(default=0.04, metadata=POS)
     marker_m: float = field(default=0.03, metadata=POS)
     dictionary: str = "DICT_5X5_100"
-    px_per_square: int = field(default=128, metadata=bounds(lo=16))
+    px_per_square: int = field(default=32, metadata=bounds(lo=16))
 
     def __post_init__(self) -> None:
         if self.marker_m >= self.square_m:

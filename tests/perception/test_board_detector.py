@@ -1,0 +1,143 @@
+"""The Board Detector on synthetic frames (the print warped by an exact homography): pose
+recovery for both methods, the failure reasons, and the checks on the homography."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from configs.errors import ConfigError
+from configs.paths import config_path
+from configs.schema import load_yaml
+from perception.board_detector import (
+    BoardDetector,
+    DetectionError,
+    Reason,
+    homography_problem,
+)
+from perception.detector_config import load_detector_config
+from perception.geometry import pose_error
+
+EE_T_CAM = np.eye(4)  # synthetic frames put the camera at the hand
+
+
+def _errors(det, true_cam_T_board) -> tuple[float, float]:
+    t, r = pose_error(det.cam_T_board, true_cam_T_board)
+    return t * 1e3, float(np.degrees(r))
+
+
+@pytest.mark.parametrize("yaw_deg", [0.0, 37.0, -90.0, 135.0, 180.0])
+@pytest.mark.parametrize("method", ["paper", "refined"])
+def test_both_methods_recover_the_pose_at_any_yaw(
+    detector: BoardDetector, synthetic_frame, looking_down, method: str, yaw_deg: float
+) -> None:
+    truth = looking_down(0.03, -0.02, 0.65, np.radians(yaw_deg), tilt=np.radians(8.0))
+    det = detector.detect(synthetic_frame(truth, seed=int(yaw_deg) % 7), EE_T_CAM, method)
+    trans_mm, rot_deg = _errors(det, truth)
+    limit = (5.0, 0.5) if method == "paper" else (1.5, 0.2)
+    assert trans_mm <= limit[0] and rot_deg <= limit[1], (trans_mm, rot_deg)
+    assert det.method == method
+    assert det.n_inliers >= 100 and det.n_inliers <= det.n_matches
+    assert det.live_px.shape == det.board_xy.shape == (det.n_inliers, 2)
+
+
+def test_refined_ignores_a_part_standing_on_the_print(
+    detector: BoardDetector, synthetic_frame, looking_down
+) -> None:
+    truth = looking_down(0.0, 0.0, 0.7, 0.3)
+    # a 2.5 cm tall box over a sixth of the print, as the battery box stands on the board
+    frame = synthetic_frame(truth, box=(0.02, -0.09, 0.08, 0.0, 0.025))
+    trans_mm, rot_deg = _errors(detector.detect(frame, EE_T_CAM, "refined"), truth)
+    assert trans_mm < 1.0 and rot_deg < 0.1, (trans_mm, rot_deg)
+
+
+def test_refined_beats_the_paper_method_on_rotation(
+    detector: BoardDetector, synthetic_frame, looking_down
+) -> None:
+    paper, refined = [], []
+    for seed in range(4):
+        truth = looking_down(0.02 * seed, -0.01, 0.7, 0.8 * seed, tilt=np.radians(5.0))
+        frame = synthetic_frame(truth, seed=seed)
+        paper.append(_errors(detector.detect(frame, EE_T_CAM, "paper"), truth)[1])
+        refined.append(_errors(detector.detect(frame, EE_T_CAM, "refined"), truth)[1])
+    assert np.mean(refined) < 0.5 * np.mean(paper), (refined, paper)
+
+
+def test_base_pose_is_eq_1_with_the_given_mount(
+    detector: BoardDetector, synthetic_frame, looking_down
+) -> None:
+    frame = dataclasses.replace(
+        synthetic_frame(looking_down(0.0, 0.0, 0.7, 0.2)), base_T_ee=np.diag([1.0, -1, -1, 1])
+    )
+    frame.base_T_ee[:3, 3] = [0.5, 0.1, 0.74]
+    ee_T_cam = np.eye(4)
+    ee_T_cam[:3, 3] = [0.065, 0.0, -0.06]
+    det = detector.detect(frame, ee_T_cam)
+    assert np.allclose(det.base_T_board, frame.base_T_ee @ ee_T_cam @ det.cam_T_board)
+    assert det.method == "refined"  # the shipped default
+
+
+def test_image_without_the_board_is_no_board(detector: BoardDetector, synthetic_frame) -> None:
+    far = np.eye(4)
+    far[:3, 3] = [5.0, 0.0, 0.7]  # the print lies outside the image
+    with pytest.raises(DetectionError, match="no board in view") as err:
+        detector.detect(synthetic_frame(far), EE_T_CAM)
+    assert err.value.reason is Reason.NO_BOARD
+
+
+def test_all_invalid_depth_is_invalid_depth(
+    detector: BoardDetector, synthetic_frame, looking_down
+) -> None:
+    frame = synthetic_frame(looking_down(0.0, 0.0, 0.7, 0.0))
+    blind = dataclasses.replace(frame, depth=np.zeros_like(frame.depth))
+    for method in ("paper", "refined"):
+        with pytest.raises(DetectionError, match="valid depth") as err:
+            detector.detect(blind, EE_T_CAM, method)
+        assert err.value.reason is Reason.INVALID_DEPTH
+
+
+def test_half_the_print_out_of_view_is_a_partial_view_with_a_rough_estimate(
+    detector: BoardDetector, synthetic_frame, looking_down
+) -> None:
+    truth = looking_down(0.29, 0.0, 0.55, 0.0)  # the print's +x half is right of the image
+    with pytest.raises(DetectionError, match="partly occluded or out of view") as err:
+        detector.detect(synthetic_frame(truth), EE_T_CAM)
+    assert err.value.reason is Reason.PARTIAL_VIEW
+    assert err.value.estimate is not None
+    assert np.linalg.norm(err.value.estimate[:3, 3] - truth[:3, 3]) < 0.01
+
+
+def test_mirrored_or_collapsed_homographies_are_degenerate() -> None:
+    size = (0.32, 0.22)
+    K = np.array([[615.0, 0, 319.5], [0, 615.0, 239.5], [0, 0, 1]])
+    front = K @ np.column_stack([[1.0, 0, 0], [0, -1.0, 0], [0, 0, 0.7]])  # board faces cam
+    assert homography_problem(front, size, 640, 480) is None
+    mirrored = K @ np.column_stack([[1.0, 0, 0], [0, 1.0, 0], [0, 0, 0.7]])
+    assert "mirrored" in homography_problem(mirrored, size, 640, 480)
+    tiny = K @ np.column_stack([[1.0, 0, 0], [0, -1.0, 0], [0, 0, 70.0]])
+    assert "cover only" in homography_problem(tiny, size, 640, 480)
+    assert "not finite" in homography_problem(np.full((3, 3), np.nan), size, 640, 480)
+    behind = K @ np.column_stack([[1.0, 0, 1.0], [0, -1.0, 0], [0, 0, 0.05]])
+    assert "behind the camera" in homography_problem(behind, size, 640, 480)
+
+
+def test_unknown_method_is_refused(detector: BoardDetector, synthetic_frame, looking_down):
+    frame = synthetic_frame(looking_down(0.0, 0.0, 0.7, 0.0))
+    with pytest.raises(ValueError, match="unknown method"):
+        detector.detect(frame, EE_T_CAM, "magic")
+
+
+def test_reference_size_agrees_with_the_board_geometry(detector_config) -> None:
+    board_image = load_yaml(config_path("taskboard.yaml"))["image"]
+    assert tuple(detector_config.reference.size_m) == tuple(board_image["size_m"])
+    assert detector_config.reference_path.name == board_image["file"]
+
+
+def test_bad_detector_config_names_file_and_key(tmp_path) -> None:
+    text = config_path("detector.yaml").read_text().replace("method: refined", "method: best")
+    bad = tmp_path / "detector.yaml"
+    bad.write_text(text)
+    with pytest.raises(ConfigError, match=r"detector.yaml: method: expected one of"):
+        load_detector_config(bad)

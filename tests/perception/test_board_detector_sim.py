@@ -1,0 +1,133 @@
+"""The Board Detector on frames rendered by the simulated wrist RealSense (noise on), from the
+overhead pose of configs/detector.yaml, with the calibrated mount of configs/hand_eye.yaml:
+accuracy across the placement region (yaw included), the failure reasons, `rgc detect`."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+
+import mujoco
+import numpy as np
+import pytest
+
+from control.executor import move_to_pose
+from control.model import RobotModel
+from control.motion_config import load_motion_config
+from control.transforms import R_to_quat, pose_xyz_yaw
+from perception.board_detector import BoardDetector, DetectionError, Reason
+from perception.geometry import pose_error
+from perception.hand_eye_config import load_hand_eye
+from perception.interfaces import RgbdFrame
+from sim.physics import make_visual_only
+from sim.world import World
+from trees.cli import main
+
+LIMITS = {"paper": (5.0, 0.5), "refined": (1.5, 0.2)}  # mm, deg
+
+
+@pytest.fixture(scope="module")
+def mount() -> np.ndarray:
+    return load_hand_eye().ee_T_cam.T
+
+
+@pytest.fixture(scope="module")
+def motion():
+    return RobotModel(), load_motion_config()
+
+
+def overhead_frame(world: World, motion, detector: BoardDetector) -> RgbdFrame:
+    model, cfg = motion
+    move_to_pose(world.robot, model, detector.config.overhead.T, cfg)
+    frame = world.camera.capture()
+    world.close()
+    return frame
+
+
+# corners of configs/world.yaml's placement region at its yaw limits and beyond (±180°),
+# and two drawn placements
+PLACEMENTS = [
+    pytest.param((0.40, -0.20, -45.0), id="near-right-yaw-45"),
+    pytest.param((0.60, 0.20, 45.0), id="far-left-yaw+45"),
+    pytest.param((0.40, 0.20, 180.0), id="near-left-yaw180"),
+    pytest.param((0.60, -0.20, -135.0), id="far-right-yaw-135"),
+    pytest.param(7, id="seed7"),
+    pytest.param(11, id="seed11"),
+]
+
+
+@pytest.mark.parametrize("placement", PLACEMENTS)
+def test_both_methods_localise_the_rendered_board_within_their_limits(
+    detector: BoardDetector, mount, motion, placement
+) -> None:
+    if isinstance(placement, int):
+        world = World(seed=placement)
+    else:
+        x, y, yaw = placement
+        world = World(seed=1, base_T_board=pose_xyz_yaw(x, y, 0.04, np.radians(yaw)))
+    assert world.config.camera.noise.enabled
+    frame = overhead_frame(world, motion, detector)
+    for method, (mm, deg) in LIMITS.items():
+        det = detector.detect(frame, mount, method)
+        t, r = pose_error(det.base_T_board, world.truth.base_T_board)
+        assert t * 1e3 <= mm and np.degrees(r) <= deg, (method, t * 1e3, np.degrees(r))
+
+
+def test_no_board_in_view(detector: BoardDetector, mount, motion) -> None:
+    frame = overhead_frame(World(seed=2, with_board=False), motion, detector)
+    with pytest.raises(DetectionError, match="no board in view") as err:
+        detector.detect(frame, mount)
+    assert err.value.reason is Reason.NO_BOARD
+
+
+def _cover_half(base_T_board: np.ndarray):
+    """A plain sheet 3 cm above the board's -x half (visual only)."""
+
+    def extras(spec: mujoco.MjSpec) -> None:
+        centre = base_T_board @ np.array([-0.08, 0.0, 0.03, 1.0])
+        body = spec.worldbody.add_body(
+            name="sheet", pos=centre[:3].tolist(), quat=R_to_quat(base_T_board[:3, :3]).tolist()
+        )
+        geom = body.add_geom(
+            type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.082, 0.125, 0.001], rgba=[0.5, 0.5, 0.5, 1]
+        )
+        make_visual_only(geom)
+
+    return extras
+
+
+def test_half_occluded_board_is_a_partial_view(detector: BoardDetector, mount, motion) -> None:
+    board = pose_xyz_yaw(0.5, 0.05, 0.04, np.radians(20.0))
+    world = World(seed=3, base_T_board=board, extras=_cover_half(board))
+    frame = overhead_frame(world, motion, detector)
+    with pytest.raises(DetectionError, match="partly occluded") as err:
+        detector.detect(frame, mount)
+    assert err.value.reason is Reason.PARTIAL_VIEW
+    t, _ = pose_error(err.value.estimate, board)
+    assert t < 0.02  # a rough pose to look again from
+
+
+def test_all_invalid_depth_fails_with_invalid_depth(detector: BoardDetector, mount, motion):
+    frame = overhead_frame(World(seed=4), motion, detector)
+    blind = dataclasses.replace(frame, depth=np.zeros_like(frame.depth))
+    for method in ("paper", "refined"):
+        with pytest.raises(DetectionError, match="valid depth") as err:
+            detector.detect(blind, mount, method)
+        assert err.value.reason is Reason.INVALID_DEPTH
+
+
+def test_rgc_detect_reports_errors_and_time(tmp_path, capsys) -> None:
+    report = tmp_path / "detect.json"
+    assert main(["detect", "--seed", "5", "--method", "paper", "--report", str(report)]) == 0
+    out = capsys.readouterr().out
+    assert "SUCCESS" in out and "mm" in out and "ms" in out
+    r = json.loads(report.read_text())
+    assert r["status"] == "SUCCESS" and r["method"] == "paper" and r["failure"] is None
+    assert r["trans_error_mm"] <= 5.0 and r["rot_error_deg"] <= 0.5
+    assert 0.0 < r["detection_time_s"] < 2.0
+    assert set(r["true_pose"]) == set(r["estimated_pose"]) == {"xyz", "yaw_deg"}
+
+
+def test_rgc_detect_bad_report_folder_is_exit_2(tmp_path, capsys) -> None:
+    assert main(["detect", "--report", str(tmp_path / "missing" / "r.json")]) == 2
+    assert "does not exist" in capsys.readouterr().err

@@ -1,0 +1,128 @@
+"""Hand-eye calibration: the solvers on exact data, solvePnP on the rendered ChArUco target,
+`rgc calibrate` recovering the simulator's true mount, and hand_eye.yaml itself."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from control.executor import move_to_pose
+from control.model import RobotModel
+from control.motion_config import load_motion_config
+from control.transforms import inv, make_T, pose_xyz_yaw, rpy_to_R
+from perception.geometry import pose_error
+from perception.hand_eye import (
+    CalibrationError,
+    TargetObserver,
+    TargetView,
+    calibration_poses,
+    charuco_board,
+    solve_hand_eye,
+)
+from perception.hand_eye_config import (
+    HAND_EYE_METHODS,
+    CharucoConfig,
+    HandEyeConfig,
+    MountConfig,
+    ProcedureConfig,
+    load_hand_eye,
+    save_hand_eye,
+)
+from sim.calibration_target import LIFT, body_T_target, target_extras
+from sim.camera import load_camera_config
+from sim.world import World
+from trees.cli import main
+
+
+def _mm_deg(a: np.ndarray, b: np.ndarray) -> tuple[float, float]:
+    t, r = pose_error(a, b)
+    return t * 1e3, float(np.degrees(r))
+
+
+@pytest.mark.parametrize("method", HAND_EYE_METHODS)
+def test_every_solver_recovers_a_mount_from_exact_views(method: str) -> None:
+    rng = np.random.default_rng(4)
+    ee_T_cam = make_T(rpy_to_R(0.02, -0.03, 1.6), [0.06, -0.01, -0.05])
+    base_T_target = pose_xyz_yaw(0.5, 0.05, 0.0, 0.3)
+    views = []
+    for base_T_ee in calibration_poses(ProcedureConfig(), 12, rng):
+        cam_T_target = inv(base_T_ee @ ee_T_cam) @ base_T_target
+        views.append(TargetView(cam_T_target, base_T_ee, 24, 0.0))
+    sol = solve_hand_eye(views, method)
+    mm, deg = _mm_deg(sol.ee_T_cam, ee_T_cam)
+    assert mm < 1e-3 and deg < 1e-4, (mm, deg)
+    assert sol.spread_mm < 1e-3 and sol.views == 12
+
+
+def test_too_few_views_or_an_unknown_solver_are_refused() -> None:
+    view = TargetView(np.eye(4), np.eye(4), 24, 0.0)
+    with pytest.raises(CalibrationError, match="at least 3 views"):
+        solve_hand_eye([view, view])
+    with pytest.raises(CalibrationError, match="unknown hand-eye method"):
+        solve_hand_eye([view] * 3, "magic")  # type: ignore[arg-type]
+    with pytest.raises(CalibrationError, match="unknown ArUco dictionary"):
+        charuco_board(CharucoConfig(dictionary="DICT_NOPE"))
+
+
+def test_solvepnp_of_the_rendered_target_matches_its_true_pose() -> None:
+    proc = ProcedureConfig()
+    base_T_body = pose_xyz_yaw(0.5, 0.01, 0.0, 0.2)
+    world = World(seed=0, with_board=False, extras=target_extras(proc.target, base_T_body))
+    base_T_target = base_T_body @ make_T(np.eye(3), [0, 0, LIFT]) @ body_T_target(proc.target)
+    observer = TargetObserver(proc.target)
+    model, motion = RobotModel(), load_motion_config()
+    for goal in calibration_poses(proc, 3, np.random.default_rng(1)):
+        move_to_pose(world.robot, model, goal, motion)
+        frame = world.camera.capture()
+        view = observer.observe(frame)
+        truth = inv(frame.base_T_ee @ world.truth.ee_T_cam) @ base_T_target
+        mm, deg = _mm_deg(view.cam_T_target, truth)
+        assert mm < 1.0 and deg < 0.2, (mm, deg)
+        assert view.corners >= 12 and view.reprojection_px < 0.5
+    world.close()
+
+
+def test_a_view_without_the_target_fails() -> None:
+    world = World(seed=0, with_board=False)
+    frame = world.camera.capture()
+    world.close()
+    with pytest.raises(CalibrationError, match="target not seen"):
+        TargetObserver(CharucoConfig()).observe(frame)
+
+
+def test_rgc_calibrate_recovers_the_true_mount(tmp_path, capsys) -> None:
+    out = tmp_path / "hand_eye.yaml"
+    assert main(["calibrate", "--seed", "1", "--out", str(out)]) == 0
+    printed = capsys.readouterr().out
+    for method in HAND_EYE_METHODS:
+        assert method in printed
+    cfg = load_hand_eye(out)
+    true_mount = load_camera_config().mount.ee_T_cam
+    mm, deg = _mm_deg(cfg.ee_T_cam.T, true_mount)
+    assert mm <= 1.0 and deg <= 0.1, (mm, deg)
+    assert cfg.result.method == "tsai" and cfg.result.views == cfg.procedure.poses
+    assert cfg.result.seed == 1 and cfg.result.spread_mm < 1.0
+
+
+def test_the_committed_calibration_matches_the_camera_mount() -> None:
+    cfg = load_hand_eye()
+    mm, deg = _mm_deg(cfg.ee_T_cam.T, load_camera_config().mount.ee_T_cam)
+    assert mm <= 1.0 and deg <= 0.1, "configs/hand_eye.yaml is stale: run `rgc calibrate`"
+
+
+def test_hand_eye_yaml_round_trips(tmp_path) -> None:
+    T = make_T(rpy_to_R(0.1, -0.2, 0.3), [0.06, 0.001, -0.06])
+    cfg = HandEyeConfig(ee_T_cam=MountConfig.from_T(T))
+    cfg = dataclasses.replace(cfg, procedure=dataclasses.replace(cfg.procedure, poses=9))
+    back = load_hand_eye(save_hand_eye(cfg, tmp_path / "he.yaml"))
+    assert back.procedure == cfg.procedure
+    mm, deg = _mm_deg(back.ee_T_cam.T, T)
+    assert mm < 1e-3 and deg < 1e-5
+
+
+@pytest.mark.parametrize("argv", [["--poses", "2"], ["--out", "/nonexistent/dir/he.yaml"]])
+def test_rgc_calibrate_bad_input_is_exit_2(argv, capsys) -> None:
+    assert main(["calibrate", *argv]) == 2
+    assert len(capsys.readouterr().err.strip().splitlines()) == 1
