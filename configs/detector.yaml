@@ -57,3 +57,4 @@ refined:
   plane_threshold: 0.007        # m at 1 m depth (2 sigma of the D435i), scaled by z^2
   point_threshold_m: 0.002      # m, inliers farther from the fit (on raised parts) dropped
   min_plane_points: 200
+  max_normal_gap_deg: 10.0      # depth plane vs the homography's own normal; more: invalid depth

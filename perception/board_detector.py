@@ -5,9 +5,9 @@ SIFT features of the live image are matched to the reference image of the board'
 image is fitted by RANSAC. Then, by ``method``:
 
 - ``paper``: the print's centre and two points on its +x and +y axes are mapped into the live
-  image; their depths (median of the valid pixels around each) give three 3-D points; the
-  axes are their differences, z = x × y, and the nearest rotation to [x y z] is the board's
-  orientation; the centre point gives the translation.
+  image; their depths (a robust mean of the valid pixels around each) give three 3-D points;
+  the axes are their differences, z = x × y, and the nearest rotation to [x y z] is the
+  board's orientation; the centre point gives the translation.
 - ``refined``: a robust plane is fitted to the depth pixels inside the print (RANSAC then
   least squares, so parts standing on the board and holes fall out), giving the board's
   normal and distance; the rays of all homography inliers are cut with that plane and a
@@ -200,6 +200,8 @@ class BoardDetector:
         """
         t0 = time.perf_counter()
         method = method or self.config.method
+        if method not in ("paper", "refined"):
+            raise ValueError(f"unknown method {method!r}; expected 'paper' or 'refined'")
         K = frame.intrinsics.K
         live_px, board_xy, n_matches = self._match(frame.rgb)
         H, inl = self._homography(live_px, board_xy, n_matches)
@@ -208,7 +210,8 @@ class BoardDetector:
         problem = homography_problem(H, self.config.reference.size_m, w, h)
         if problem is not None:
             raise DetectionError(Reason.DEGENERATE_HOMOGRAPHY, problem)
-        rough = self._rough_pose(H, K, frame, ee_T_cam)
+        cam_T_rough = self._homography_pose(H, K)
+        rough = None if cam_T_rough is None else frame.base_T_ee @ ee_T_cam @ cam_T_rough
         coverage = self._coverage(board_xy)
         if coverage < self.config.ransac.min_coverage:
             raise DetectionError(
@@ -220,10 +223,8 @@ class BoardDetector:
             )
         if method == "paper":
             cam_T_board = self._paper(H, K, frame.depth)
-        elif method == "refined":
-            cam_T_board = self._refined(H, K, frame.depth, live_px, board_xy)
         else:
-            raise ValueError(f"unknown method {method!r}; expected 'paper' or 'refined'")
+            cam_T_board = self._refined(H, K, frame.depth, live_px, board_xy, cam_T_rough)
         base_T_board = frame.base_T_ee @ ee_T_cam @ cam_T_board
         return Detection(
             base_T_board=base_T_board,
@@ -288,21 +289,22 @@ class BoardDetector:
         sx, sy = self.config.reference.size_m
         return polygon_area(hull.astype(float)) / (sx * sy)
 
-    def _rough_pose(self, H: Arr, K: Arr, frame: RgbdFrame, ee_T_cam: Arr) -> Arr | None:
-        """``base_T_board`` from the homography alone (no depth): a hint for a retry."""
+    @staticmethod
+    def _homography_pose(H: Arr, K: Arr) -> Arr | None:
+        """``cam_T_board`` from the homography alone (no depth, planar PnP by decomposition):
+        a hint for a retry and a check on the depth plane."""
         try:
             M = np.linalg.solve(K, H)
-            s = 2.0 / (np.linalg.norm(M[:, 0]) + np.linalg.norm(M[:, 1]))
-            if M[2, 2] * s < 0:
-                s = -s
-            r1, r2 = M[:, 0] * s, M[:, 1] * s
-            R = nearest_rotation(np.column_stack([r1, r2, np.cross(r1, r2)]))
-            T = np.eye(4)
-            T[:3, :3], T[:3, 3] = R, M[:, 2] * s
-            out = frame.base_T_ee @ ee_T_cam @ T
-            return out if np.all(np.isfinite(out)) else None
         except np.linalg.LinAlgError:
             return None
+        s = 2.0 / (np.linalg.norm(M[:, 0]) + np.linalg.norm(M[:, 1]))
+        if M[2, 2] * s < 0:
+            s = -s
+        r1, r2 = M[:, 0] * s, M[:, 1] * s
+        T = np.eye(4)
+        T[:3, :3] = nearest_rotation(np.column_stack([r1, r2, np.cross(r1, r2)]))
+        T[:3, 3] = M[:, 2] * s
+        return T if np.all(np.isfinite(T)) else None
 
     # -- the paper's method --------------------------------------------------------------
     def _paper(self, H: Arr, K: Arr, depth: NDArray[np.float32]) -> Arr:
@@ -363,7 +365,13 @@ class BoardDetector:
         return backproject(K, uv[ok].astype(float), z[ok])
 
     def _refined(
-        self, H: Arr, K: Arr, depth: NDArray[np.float32], live_px: Arr, board_xy: Arr
+        self,
+        H: Arr,
+        K: Arr,
+        depth: NDArray[np.float32],
+        live_px: Arr,
+        board_xy: Arr,
+        cam_T_rough: Arr | None,
     ) -> Arr:
         r = self.config.refined
         if r.plane_points == "print":
@@ -385,6 +393,14 @@ class BoardDetector:
                 f"only {int(on.sum())} depth pixels lie on one plane "
                 f"(at least {r.min_plane_points} needed)",
             )
+        if cam_T_rough is not None:
+            tilt = np.degrees(np.arccos(np.clip(plane.normal @ cam_T_rough[:3, 2], -1.0, 1.0)))
+            if tilt > r.max_normal_gap_deg:
+                raise DetectionError(
+                    Reason.INVALID_DEPTH,
+                    f"the depth plane's normal is {tilt:.1f} deg off the image's "
+                    f"(at most {r.max_normal_gap_deg:g} deg): the depth does not show the print",
+                )
         return self._in_plane_fit(plane, K, live_px, board_xy)
 
     def _in_plane_fit(self, plane: Plane, K: Arr, live_px: Arr, board_xy: Arr) -> Arr:

@@ -117,6 +117,8 @@ class RefinedConfig:
         point_threshold_m: inliers whose ray meets the plane farther than this from where
             the board pose puts them are dropped (features on parts standing on the print).
         min_plane_points: the plane needs at least this many valid depth pixels.
+        max_normal_gap_deg: the depth plane's normal may differ at most this much from the
+            normal that the homography alone implies (else the depth shows something else).
     """
 
     plane_points: Literal["print", "inliers"] = "print"
@@ -126,6 +128,7 @@ class RefinedConfig:
     plane_threshold: float = field(default=0.007, metadata=POS)
     point_threshold_m: float = field(default=0.002, metadata=POS)
     min_plane_points: int = field(default=200, metadata=bounds(lo=3))
+    max_normal_gap_deg: float = field(default=10.0, metadata=bounds(lo=0.0, hi=90.0))
 
 
 @dataclass(frozen=True)

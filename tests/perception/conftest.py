@@ -66,12 +66,16 @@ def synthetic_frame(detector_config: DetectorConfig) -> SynthFrame:
         noise: bool = True,
         seed: int = 0,
         box: tuple[float, float, float, float, float] | None = None,
+        depth_pose: np.ndarray | None = None,
     ) -> RgbdFrame:
         """A frame of the print at ``cam_T_board``; ``box`` = (x0, y0, x1, y1, height) m on
-        the print (seen in depth only, as a part standing on the board would be)."""
+        the print (seen in depth only, as a part standing on the board would be);
+        ``depth_pose``: the depth image shows the board there instead (a broken sensor)."""
         rng = np.random.default_rng(seed)
         R, t = cam_T_board[:3, :3], cam_T_board[:3, 3]
         Hm = K @ np.column_stack([R[:, 0], R[:, 1], t]) @ A
+        if depth_pose is not None:
+            R, t = depth_pose[:3, :3], depth_pose[:3, 3]
         bg = cv2.resize(rng.integers(60, 120, (12, 16, 3), dtype=np.uint8), (W, H))
         rgb = cv2.warpPerspective(ref, Hm, (W, H), dst=bg, borderMode=cv2.BORDER_TRANSPARENT)
         n = R[:, 2]

@@ -98,6 +98,16 @@ def test_all_invalid_depth_is_invalid_depth(
         assert err.value.reason is Reason.INVALID_DEPTH
 
 
+def test_depth_that_disagrees_with_the_image_is_invalid_depth(
+    detector: BoardDetector, synthetic_frame, looking_down
+) -> None:
+    truth = looking_down(0.0, 0.0, 0.7, 0.4)
+    tilted = looking_down(0.0, 0.0, 0.7, 0.4, tilt=np.radians(25.0))
+    with pytest.raises(DetectionError, match=r"normal is .* off the image") as err:
+        detector.detect(synthetic_frame(truth, depth_pose=tilted), EE_T_CAM, "refined")
+    assert err.value.reason is Reason.INVALID_DEPTH
+
+
 def test_half_the_print_out_of_view_is_a_partial_view_with_a_rough_estimate(
     detector: BoardDetector, synthetic_frame, looking_down
 ) -> None:
