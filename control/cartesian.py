@@ -64,8 +64,7 @@ class CartesianLineController:
         self.p0, self.R0 = p.copy(), R.copy()
         self.dp = self.goal[:3, 3] - p
         self.w = pin.log3(R.T @ self.goal[:3, :3])  # rotation vector in the start hand frame
-        length = float(np.linalg.norm(self.dp))
-        angle = float(np.linalg.norm(self.w))
+        length, angle = self._path()
         # path parameter s in [0, 1]: translation at `speed`, rotation at most 0.5 rad/s
         v = min(self.speed / max(length, 1e-9), 0.5 / max(angle, 1e-9), 5.0)
         inp = InputParameter(1)
@@ -83,6 +82,16 @@ class CartesianLineController:
         self.t0 = state.t
         self.started = True
 
+    def _path(self) -> tuple[float, float]:
+        """Length (m) and angle (rad) of the whole motion, for its duration."""
+        return float(np.linalg.norm(self.dp)), float(np.linalg.norm(self.w))
+
+    def reference(self, s: float, ds: float) -> tuple[Vec, Mat, Vec]:
+        """Set point at path parameter s in [0, 1] moving at ds 1/s: p, R, twist (base)."""
+        p_ref = self.p0 + s * self.dp
+        R_ref = self.R0 @ pin.exp3(s * self.w)
+        return p_ref, R_ref, np.concatenate((ds * self.dp, self.R0 @ (ds * self.w)))
+
     def compute(self, state: RobotState) -> Vec:
         check_state(state)
         dyn = self.model.dynamics(state.q, state.dq, state.gripper_width)
@@ -91,9 +100,7 @@ class CartesianLineController:
         self.t = state.t - self.t0
         s, ds, _ = self._profile.at_time(min(self.t, self.duration))
         s, ds = s[0], (ds[0] if self.t < self.duration else 0.0)
-        p_ref = self.p0 + s * self.dp
-        R_ref = self.R0 @ pin.exp3(s * self.w)
-        v_ref = np.concatenate((ds * self.dp, self.R0 @ (ds * self.w)))
+        p_ref, R_ref, v_ref = self.reference(s, ds)
         e = np.concatenate((p_ref - dyn.p, dyn.R @ pin.log3(dyn.R.T @ R_ref)))
         self.error = e
         J = dyn.J
@@ -106,3 +113,47 @@ class CartesianLineController:
     def position_error(self) -> float:
         """Distance of the hand from the current set point, m."""
         return float(math.sqrt(self.error[0] ** 2 + self.error[1] ** 2 + self.error[2] ** 2))
+
+
+class CartesianArcController(CartesianLineController):
+    """Turns the hand rigidly by ``angle`` rad about an axis through ``pivot`` (base frame):
+    the motion of a grasped handle on a hinge (the battery lid).
+
+    Args:
+        pivot: a point on the axis, m. axis: its direction (normalised here).
+    """
+
+    def __init__(
+        self,
+        model: RobotModel,
+        pivot: Vec,
+        axis: Vec,
+        angle: float,
+        speed: float = 0.05,
+        stiffness: tuple[float, float] = (1200.0, 60.0),
+        previous_user_torque: Vec | None = None,
+        dt: float = 0.001,
+    ) -> None:
+        self.pivot = np.asarray(pivot, dtype=float)
+        a = np.asarray(axis, dtype=float)
+        self.axis = a / np.linalg.norm(a)
+        self.angle = float(angle)
+        super().__init__(model, np.eye(4), speed, stiffness, previous_user_torque, dt)
+
+    def _path(self) -> tuple[float, float]:
+        radius = float(np.linalg.norm(np.cross(self.axis, self.p0 - self.pivot)))
+        return radius * abs(self.angle), abs(self.angle)
+
+    def _start(self, state: RobotState, p: Vec, R: Mat) -> None:
+        self.p0, self.R0 = p.copy(), R.copy()
+        R1 = pin.exp3(self.angle * self.axis)
+        self.goal = np.eye(4)
+        self.goal[:3, :3] = R1 @ R
+        self.goal[:3, 3] = self.pivot + R1 @ (p - self.pivot)
+        super()._start(state, p, R)
+
+    def reference(self, s: float, ds: float) -> tuple[Vec, Mat, Vec]:
+        Rs = pin.exp3(s * self.angle * self.axis)
+        p_ref = self.pivot + Rs @ (self.p0 - self.pivot)
+        omega = ds * self.angle * self.axis
+        return p_ref, Rs @ self.R0, np.concatenate((np.cross(omega, p_ref - self.pivot), omega))

@@ -428,6 +428,8 @@ class BatteryConfig:
         in_hole_lateral_tol: and its centre this close to the hole's axis (m).
         lid: the lid over the cradle.
         rgba: colour of the cells.
+        bottom_chamfer: the rounded rim of the negative end, as a 45 deg chamfer this long
+            (m): it leads a cell that is a little off into a hole.
     """
 
     cell_radius: float = field(metadata=POS)
@@ -444,8 +446,11 @@ class BatteryConfig:
     in_hole_lateral_tol: float = field(metadata=POS)
     lid: LidConfig
     rgba: RGBA = field(metadata=UNIT)
+    bottom_chamfer: float = field(default=0.0012, metadata=NONNEG)
 
     def __post_init__(self) -> None:
+        if not 0.0 < self.bottom_chamfer < self.cell_radius / 2:
+            raise ValueError("battery.bottom_chamfer must be in (0, cell_radius / 2)")
         if not self.hole_depth < self.cell_length:
             raise ValueError("battery.hole_depth must be less than cell_length (cells stick out)")
         if not self.in_hole_depth <= self.hole_depth:

@@ -103,6 +103,28 @@ def _frustum(
     return geom
 
 
+def _cone(
+    spec: mujoco.MjSpec,
+    body: mujoco.MjsBody,
+    name: str,
+    r_top: float,
+    r_bottom: float,
+    height: float,
+    z_bottom: float,
+    sides: int = 16,
+) -> mujoco.MjsGeom:
+    """A convex truncated cone (a 16-sided prism frustum) from ``z_bottom`` up ``height``."""
+    verts = []
+    for radius, z in ((r_bottom, z_bottom), (r_top, z_bottom + height)):
+        for i in range(sides):
+            a = 2 * math.pi * i / sides
+            verts += [radius * math.cos(a), radius * math.sin(a), z]
+    spec.add_mesh(name=f"{name}_mesh", uservert=verts)
+    geom = body.add_geom(name=name, type=mujoco.mjtGeom.mjGEOM_MESH, meshname=f"{name}_mesh")
+    set_contact_group(geom, "object")
+    return geom
+
+
 def add_cells(spec: mujoco.MjSpec, cfg: TaskBoardConfig, world_T_board: np.ndarray) -> None:
     """Two AA cells standing in the cradle; frame at the cell's centre, z along its axis.
 
@@ -114,9 +136,14 @@ def add_cells(spec: mujoco.MjSpec, cfg: TaskBoardConfig, world_T_board: np.ndarr
     for i, xy in enumerate(b.cradle_xy, start=1):
         name = f"battery_{i}"
         body = _free_body(spec, name, world_T_board, cell_rest_centre(cfg, xy))
-        cell = cylinder(body, name, (0, 0, 0), r, half, "object", b.rgba, friction=b.friction,
-                        condim=b.condim)  # fmt: skip
-        cell.mass = b.cell_mass
+        # the negative end's rounded rim, as a short convex frustum under the cylinder
+        ch = b.bottom_chamfer
+        cell = cylinder(body, name, (0, 0, ch / 2), r, half - ch / 2, "object", b.rgba,
+                        friction=b.friction, condim=b.condim)  # fmt: skip
+        rim = _cone(spec, body, f"{name}_rim", r, r - ch, ch, -half)
+        rim.rgba, rim.friction, rim.condim = list(b.rgba), list(b.friction), b.condim
+        cell.mass = b.cell_mass * (1.0 - ch / (2 * half))
+        rim.mass = b.cell_mass * ch / (2 * half)
         cylinder(body, f"{name}_wrap", (0, 0, 0.25 * half), r + 0.0001, 0.6 * half, None,
                  (0.9, 0.55, 0.1, 1.0))  # fmt: skip
         cylinder(body, f"{name}_terminal", (0, 0, half + 0.0004), 0.0026, 0.0004, None,

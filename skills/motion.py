@@ -11,7 +11,7 @@ from py_trees.common import Status
 from py_trees.ports import PortInformation
 
 from configs.schema import bounds
-from control.cartesian import CartesianLineController
+from control.cartesian import CartesianArcController, CartesianLineController
 from control.ik import IkError, solve_ik
 from control.joint_controller import JointTrajectoryController
 from control.planner import plan_motion
@@ -228,4 +228,51 @@ class MoveLinear(Skill):
         dp = float(np.linalg.norm(hand_pose(self)[:3, 3] - self.goal_pose[:3, 3]))
         if dp > self.params.tolerance:
             return f"hand stopped {dp * 1e3:.1f} mm short of the line's end (blocked?)"
+        return None
+
+
+@dataclass(frozen=True)
+class MoveArcParams(SkillParams):
+    #: a point of the axis in the board frame, m, and the axis's direction in the board frame
+    pivot: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    axis: tuple[float, float, float] = (1.0, 0.0, 0.0)
+    angle_deg: float = field(default=90.0, metadata=bounds(lo=-180.0, hi=180.0))
+    speed: float = field(default=0.04, metadata=bounds(lo=0.0, hi=0.3, open_lo=True))
+    tolerance: float = field(default=0.01, metadata=bounds(lo=0.0, open_lo=True))
+    timeout_s: float = 15.0
+
+
+@register
+class MoveArc(Skill):
+    """Turn the hand about an axis of the board, compliantly: a handle on a hinge (the lid)."""
+
+    Params = MoveArcParams
+    summary = "turn the hand about a board axis through a pivot (open a hinged lid)"
+    INPUT_PORTS = {"board_pose": POSE_PORT}
+    OUTPUT_PORTS = {}
+
+    def start(self) -> None:
+        p = self.params
+        board = as_pose(self.input("board_pose"))
+        pivot = board[:3, :3] @ np.asarray(p.pivot) + board[:3, 3]
+        axis = board[:3, :3] @ np.asarray(p.axis)
+        self.controller = CartesianArcController(
+            self.ctx.model,
+            pivot,
+            axis,
+            np.radians(p.angle_deg),
+            speed=p.speed,
+            previous_user_torque=previous_user_torque(self),
+        )
+        self.ctx.robot.set_controller(self.controller)
+
+    def step(self) -> Status:
+        if self.controller.done and np.max(np.abs(self.ctx.robot.state().dq)) < _SETTLED_SPEED:
+            return Status.SUCCESS
+        return Status.RUNNING
+
+    def postcondition(self) -> str | None:
+        dp = float(np.linalg.norm(hand_pose(self)[:3, 3] - self.controller.goal[:3, 3]))
+        if dp > self.params.tolerance:
+            return f"hand stopped {dp * 1e3:.1f} mm short of the arc's end (blocked?)"
         return None

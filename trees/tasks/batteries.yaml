@@ -1,0 +1,74 @@
+# The batteries: unlatch and open the lid, take each AA cell out of the cradle and insert it
+# in a storage hole (Algorithm 1 around a PCAC insertion), let go.
+# Runnable alone: `rgc run trees/tasks/batteries.yaml` locates the board and starts the trial.
+include: [buttons.yaml]
+main: batteries_alone
+trees:
+  open_lid:
+    root:
+      sequence:
+        name: open lid
+        children:
+          - GripperMove: {name: open fingers, params: {width: 0.03}}
+          - MoveToTaskPose: {name: over tab, params: {task: battery_lid, height: 0.05, symmetric: true}}
+          - MoveLinear: {name: down to tab, params: {axis: z, frame: board, distance: -0.05}}
+          - Grasp: {name: grasp tab, params: {width: 0.020, force: 20.0, eps: 0.002}}
+          # the latch: push the tab 4 mm towards the hinge, then turn the lid about it
+          - MoveLinear: {name: unlatch, params: {axis: y, frame: board, distance: 0.004, speed: 0.01}}
+          # past vertical, where gravity keeps the lid open; near the end the hand meets the
+          # upright lid, so up to 30 mm short of the arc's end counts as done
+          - MoveArc:
+              name: lift lid
+              params: {pivot: [0.040, 0.0, 0.0255], axis: [-1.0, 0.0, 0.0], angle_deg: 108.0,
+                       tolerance: 0.03}
+          - GripperMove: {name: release tab, params: {width: 0.08}}
+          - MoveLinear: {name: back off, params: {axis: z, frame: board, distance: 0.08, tolerance: 0.01}}
+  cell:
+    # either_way: the cell may be gripped with the hand turned either way (the camera on the
+    # hand faces -y or +y); cell 2 must keep the camera off the open lid behind it
+    params: {cell: battery_1, hole: storage_1, either_way: true}
+    root:
+      sequence:
+        name: ${cell} to ${hole}
+        children:
+          - GripperMove: {name: open, params: {width: 0.03}}
+          - MoveToTaskPose:
+              name: over cell
+              params: {task: "${cell}", height: 0.08, symmetric: "${either_way}"}
+          - MoveLinear: {name: down to cell, params: {axis: z, frame: board, distance: -0.08}}
+          - Grasp: {name: grasp cell, params: {width: 0.0145, force: 30.0, eps: 0.002}}
+          - PullOut: {name: pull cell, params: {distance: 0.03, force: 10.0}}
+          - MoveLinear: {name: lift cell, params: {axis: z, frame: board, distance: 0.03}}
+          - retry_adapt:
+              name: insert cell (Algorithm 1)
+              # the fingers centre a cell along their closing axis only: search the plane
+              params: {n_max: 8, delta: 0.0004, pattern: spiral}
+              child:
+                sequence:
+                  name: attempt
+                  children:
+                    - MoveToTaskPose:
+                        name: pre-insertion
+                        params: {task: "${hole}", height: 0.032, symmetric: true,
+                                 planned: false}
+                    - Insert: {name: insert, params: {pcac: insert_battery, z_lim: 0.026, t_lim: 3.0}}
+          - GripperMove: {name: release, params: {width: 0.03}}
+          - MoveLinear: {name: retreat, params: {axis: z, frame: board, distance: 0.06}}
+  batteries:
+    root:
+      sequence:
+        name: batteries
+        children:
+          - subtree: {tree: open_lid}
+          - subtree: {tree: cell, name: cell 1, params: {cell: battery_1, hole: storage_1}}
+          - subtree:
+              tree: cell
+              name: cell 2
+              params: {cell: battery_2, hole: storage_2, either_way: false}
+  batteries_alone:
+    root:
+      sequence:
+        children:
+          - LocateBoard: {}
+          - subtree: {tree: press_button, params: {button: button_blue}}
+          - subtree: {tree: batteries}
