@@ -19,21 +19,24 @@ from skills.registry import register
 #: a detector: RgbdFrame -> base_T_board (4x4); raises an RgcError with the reason it failed
 Detect = Callable[[object], np.ndarray]
 
-# the expected board area's centre (configs/world.yaml's placement), seen from 0.45 m above
-_DEFAULT_VIEWS = ((0.50, 0.0, 0.52, 0.0), (0.45, 0.12, 0.52, 0.0), (0.45, -0.12, 0.52, 0.0))
+# after the detector's own overhead pose (configs/detector.yaml), closer views of the halves
+# of the placement region (configs/world.yaml)
+_FALLBACK_VIEWS = ((0.50, 0.10, 0.55, -90.0), (0.50, -0.10, 0.55, -90.0))
 
 
 @dataclass(frozen=True)
 class LocateBoardParams(SkillParams):
-    #: camera views to try in turn: hand x, y, z (m, base frame) looking down, yaw (deg)
-    views: tuple[tuple[float, float, float, float], ...] = field(default=_DEFAULT_VIEWS)
+    #: camera views to try after the overhead pose: hand x, y, z (m, base frame) looking
+    #: down, and its yaw (deg)
+    views: tuple[tuple[float, float, float, float], ...] = field(default=_FALLBACK_VIEWS)
     timeout_s: float = 40.0
 
 
 @register
 class LocateBoard(_JointMotion):
-    """Move over the expected board area, capture RGB-D, run the Board Detector and write
-    ``board_pose`` (base_T_board, eq. (1)); on a failed detection try the next view."""
+    """Move over the expected board area (the detector's overhead pose), capture RGB-D, run
+    the Board Detector and write ``board_pose`` (base_T_board, eq. (1)); on a failed
+    detection try the next view."""
 
     Params = LocateBoardParams
     summary = "overhead views, RGB-D capture, Board Detector -> board_pose"
@@ -50,13 +53,20 @@ class LocateBoard(_JointMotion):
         self._reasons: list[str] = []
         self._next_view()
 
+    def _views(self) -> list[np.ndarray]:
+        views = [
+            make_T(rpy_to_R(np.pi, 0.0, np.radians(yaw)), [x, y, z])
+            for x, y, z, yaw in self.params.views
+        ]
+        overhead = self.ctx.extras.get("overhead")
+        return ([np.asarray(overhead)] if overhead is not None else []) + views
+
     def _next_view(self) -> None:
         self._view += 1
-        views = self.params.views
+        views = self._views()
         if self._view >= len(views):
             raise SkillFailure("board not found: " + "; ".join(self._reasons))
-        x, y, z, yaw = views[self._view]
-        self.goal_pose = make_T(rpy_to_R(np.pi, 0.0, np.radians(yaw)), [x, y, z])
+        self.goal_pose = views[self._view]
         state = self.ctx.robot.state()
         q = solve_ik(self.ctx.model, self.goal_pose, state.q, self.ctx.motion.ik).q
         self._go(q, None, planned=False)

@@ -46,17 +46,24 @@ def _pose_summary(T: np.ndarray | None) -> dict[str, Any] | None:
     return {"xyz": [float(v) for v in T[:3, 3]], "yaw_deg": float(np.degrees(yaw_of(T)))}
 
 
-def make_detector(world) -> Callable[[object], np.ndarray]:
-    """The Board Detector with the calibrated hand-eye (perception), as a skill sees it."""
-    from perception.hand_eye import load_hand_eye
+def make_detector(ctx: SkillContext) -> Callable[[object], np.ndarray]:
+    """The Board Detector with the calibrated hand-eye mount (perception), as skills see it.
 
-    from perception.board_detector import BoardDetector, load_detector_config
+    The last detection is kept in ``ctx.extras["last_detection"]`` for the recording.
+    """
+    from perception.board_detector import BoardDetector
+    from perception.detector_config import load_detector_config
+    from perception.hand_eye_config import load_hand_eye
 
-    detector = BoardDetector(load_detector_config())
-    ee_T_cam = load_hand_eye()
+    config = load_detector_config()
+    detector = BoardDetector(config)
+    ee_T_cam = load_hand_eye().ee_T_cam.T
+    ctx.extras["overhead"] = config.overhead.T
 
     def detect(frame) -> np.ndarray:
-        return detector.detect(frame, ee_T_cam).base_T_board
+        detection = detector.detect(frame, ee_T_cam)
+        ctx.extras["last_detection"] = (frame, detection)
+        return detection.base_T_board
 
     return detect
 
@@ -75,7 +82,7 @@ def run_tree(tree_path: str | Path, options: RunOptions) -> dict[str, Any]:
             print(f"[{t:7.2f} s] {who}: {text}", file=out, flush=True)
 
     ctx = SkillContext(robot=world.robot, gripper=world.gripper, camera=world.camera, events=event)
-    ctx.extras["detect"] = make_detector(world)
+    ctx.extras["detect"] = make_detector(ctx)
     root = build_node(spec.root, ctx)
     if options.on_start is not None:
         options.on_start(world, ctx)
