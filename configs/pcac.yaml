@@ -47,7 +47,7 @@ tasks:
   insert_plug:
     stiffness: {z: 0.0}
     force: {z: 8.0}
-    wiggle: {enabled: true, frequency_hz: 2.0, amplitude_deg: 1.5}
+    wiggle: {enabled: true, frequency_hz: 2.0, amplitude_deg: 1.0}
   pull_out:
     stiffness: {z: 0.0}
     force: {z: -15.0}

@@ -14,12 +14,12 @@ trees:
               name: over plug
               params: {task: plug_start, height: 0.06, symmetric: true}
           - MoveLinear: {name: down to plug, params: {axis: z, frame: board, distance: -0.06}}
-          - Grasp: {name: grasp plug, params: {width: 0.012, force: 40.0, eps: 0.002}}
+          - Grasp: {name: grasp plug, params: {width: 0.012, force: 60.0, eps: 0.002}}
           - PullOut: {name: pull plug, params: {distance: 0.02, force: 15.0}}
           - MoveLinear: {name: lift plug, params: {axis: z, frame: board, distance: 0.04}}
           - retry_adapt:
               name: insert plug (Algorithm 1)
-              params: {n_max: 7, delta: 0.0004, axis: x, pattern: alternating}
+              params: {n_max: 8, delta: 0.0005, pattern: spiral}
               child:
                 sequence:
                   name: attempt
