@@ -20,7 +20,7 @@ tasks:
   # the battery lid's lift tab (a fin 20 mm along board x, 4 mm thick), gripped across its
   # ends with the pads 2 mm above the lid: the hand's long side along the hinge, so that it
   # does not sweep into the board while it turns the lid
-  battery_lid:   {xyz: [0.040, -0.054, 0.042], rpy_deg: [180.0, 0.0, 90.0]}
+  battery_lid:   {xyz: [0.040, -0.054, 0.042], rpy_deg: [180.0, 0.0, -90.0]}
   # the cells, gripped 9 mm below their tops, fingers along board x; the same grip seated
   # in the storage holes
   battery_1:     {xyz: [0.040, -0.020, 0.0135], rpy_deg: [180.0, 0.0, -90.0]}

@@ -121,6 +121,8 @@ class CartesianArcController(CartesianLineController):
 
     Args:
         pivot: a point on the axis, m. axis: its direction (normalised here).
+        turn_hand: False moves the hand along the arc without turning it (a pinch grip on
+            the handle across the axis lets the handle pivot between the fingers).
     """
 
     def __init__(
@@ -133,7 +135,9 @@ class CartesianArcController(CartesianLineController):
         stiffness: tuple[float, float] = (1200.0, 60.0),
         previous_user_torque: Vec | None = None,
         dt: float = 0.001,
+        turn_hand: bool = True,
     ) -> None:
+        self.turn_hand = turn_hand
         self.pivot = np.asarray(pivot, dtype=float)
         a = np.asarray(axis, dtype=float)
         self.axis = a / np.linalg.norm(a)
@@ -142,13 +146,13 @@ class CartesianArcController(CartesianLineController):
 
     def _path(self) -> tuple[float, float]:
         radius = float(np.linalg.norm(np.cross(self.axis, self.p0 - self.pivot)))
-        return radius * abs(self.angle), abs(self.angle)
+        return radius * abs(self.angle), abs(self.angle) if self.turn_hand else 0.0
 
     def _start(self, state: RobotState, p: Vec, R: Mat) -> None:
         self.p0, self.R0 = p.copy(), R.copy()
         R1 = pin.exp3(self.angle * self.axis)
         self.goal = np.eye(4)
-        self.goal[:3, :3] = R1 @ R
+        self.goal[:3, :3] = R1 @ R if self.turn_hand else R
         self.goal[:3, 3] = self.pivot + R1 @ (p - self.pivot)
         super()._start(state, p, R)
 
@@ -156,4 +160,7 @@ class CartesianArcController(CartesianLineController):
         Rs = pin.exp3(s * self.angle * self.axis)
         p_ref = self.pivot + Rs @ (self.p0 - self.pivot)
         omega = ds * self.angle * self.axis
-        return p_ref, Rs @ self.R0, np.concatenate((np.cross(omega, p_ref - self.pivot), omega))
+        v = np.cross(omega, p_ref - self.pivot)
+        if not self.turn_hand:
+            return p_ref, self.R0, np.concatenate((v, np.zeros(3)))
+        return p_ref, Rs @ self.R0, np.concatenate((v, omega))

@@ -199,6 +199,9 @@ class BoardDetector:
                 homography, partial view, invalid depth).
         """
         t0 = time.perf_counter()
+        # FLANN's randomised trees draw from OpenCV's global generator: seed it, so that a
+        # detection depends only on the frame (not on what the process detected before)
+        cv2.setRNGSeed(0)
         method = method or self.config.method
         if method not in ("paper", "refined"):
             raise ValueError(f"unknown method {method!r}; expected 'paper' or 'refined'")

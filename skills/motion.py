@@ -92,9 +92,15 @@ class MoveToTaskPoseParams(SkillParams):
     planned: bool = True
     #: the grip is symmetric under a half turn about the tool z: both ways are candidates
     symmetric: bool = False
+    #: with ``symmetric``: take the way turned least from the hand's present orientation, or
+    #: the nominal way unless it is out of reach (then the half-turned one)
+    symmetric_policy: Literal["least_turn", "fallback"] = "least_turn"
     #: joint 7 (the tool roll) must keep this much travel after arriving, deg; negative is
     #: towards its lower limit (a later turn of the tool about -z needs it)
     wrist_room_deg: float = field(default=0.0, metadata=bounds(lo=-300.0, hi=300.0))
+    #: which arm configuration the IK solution should be nearest: the present one, or the
+    #: home posture (a task then starts the same way whatever came before it)
+    nearest: Literal["current", "home"] = "current"
     timeout_s: float = 30.0
 
     def __post_init__(self) -> None:
@@ -137,10 +143,13 @@ class MoveToTaskPose(_JointMotion):
         room = np.radians(p.wrist_room_deg)
         R_now = model.fk(state.q, state.gripper_width)[:3, :3]
         best, reasons = None, []
+        q_ref = model.home_q if p.nearest == "home" else state.q
+        if p.nearest == "home":
+            R_now = model.fk(model.home_q)[:3, :3]
         for pose in candidates:
             rng = np.random.default_rng(round(state.t * 1000))
             try:
-                q = solve_ik(model, pose, state.q, self.ctx.motion.ik, rng=rng).q
+                q = solve_ik(model, pose, q_ref, self.ctx.motion.ik, rng=rng).q
             except IkError as exc:
                 reasons.append(str(exc))
                 continue
@@ -152,6 +161,8 @@ class MoveToTaskPose(_JointMotion):
             turn = rotation_angle(R_now.T @ pose[:3, :3])
             if best is None or turn < best[2] - 1e-6:
                 best = (q, pose, turn)
+            if p.symmetric_policy == "fallback":
+                break  # the nominal way is feasible: keep it
         if best is None:
             raise SkillFailure("no reachable goal: " + "; ".join(reasons))
         q_goal, self.goal_pose, _ = best
@@ -239,6 +250,8 @@ class MoveArcParams(SkillParams):
     angle_deg: float = field(default=90.0, metadata=bounds(lo=-180.0, hi=180.0))
     speed: float = field(default=0.04, metadata=bounds(lo=0.0, hi=0.3, open_lo=True))
     tolerance: float = field(default=0.01, metadata=bounds(lo=0.0, open_lo=True))
+    #: turn the hand with the arc; False keeps its orientation (the handle pivots in the grip)
+    turn_hand: bool = True
     timeout_s: float = 15.0
 
 
@@ -263,6 +276,7 @@ class MoveArc(Skill):
             np.radians(p.angle_deg),
             speed=p.speed,
             previous_user_torque=previous_user_torque(self),
+            turn_hand=p.turn_hand,
         )
         self.ctx.robot.set_controller(self.controller)
 

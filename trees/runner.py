@@ -74,6 +74,7 @@ def run_tree(tree_path: str | Path, options: RunOptions) -> dict[str, Any]:
 
     wall0 = time.perf_counter()
     spec = parse_tree_file(tree_path)
+    py_trees.blackboard.Blackboard.clear()  # py_trees' blackboard is global: a fresh run
     world = World(seed=options.seed)
     out = options.out
 

@@ -36,6 +36,7 @@ from trees.yaml_source import Located, LocatedList, Mark, load_located
 COMPOSITES = ("sequence", "selector", "parallel")
 DECORATORS = ("retry", "timeout", "inverter", "retry_adapt")
 KINDS = (*COMPOSITES, *DECORATORS, "subtree")
+DEFAULT = "\0"  # marks a port left unwired, until check_blackboard resolves it
 _PORT = re.compile(r"^\{([A-Za-z_][A-Za-z0-9_/]*)\}$")
 _PARAM = re.compile(r"^\$\{([A-Za-z_][A-Za-z0-9_]*)\}$")
 _PARAM_ANY = re.compile(r"\$\{([A-Za-z_][A-Za-z0-9_]*)\}")
@@ -198,7 +199,7 @@ class _Parser:
         )
         if kind == "retry_adapt":
             spec.params = self.params(RetryAdaptPose.Params, b, "retry_adapt")
-            spec.ports = self.ports(RetryAdaptPose, b)
+            spec.ports = self.ports(RetryAdaptPose, b, spec.name)
         spec.children = [self.node(b["child"], b.key_marks["child"], prefix, params)]
         return spec
 
@@ -249,7 +250,7 @@ class _Parser:
                 else f"{what}: {exc.problem}"
             ) from None
 
-    def ports(self, cls: type, b: Located) -> dict[str, str]:
+    def ports(self, cls: type, b: Located, node_name: str) -> dict[str, str]:
         mark = b.key_marks.get("ports", b.mark)
         raw = b.get("ports") or _empty(mark)
         raw = _expect_mapping(raw, mark, "ports")
@@ -267,7 +268,9 @@ class _Parser:
                 )
             out[port] = m.group(1)
         for port in known:
-            out.setdefault(port, port)
+            # unwired: the key of the port's own name (check_blackboard then keeps an optional
+            # input private unless some node of the tree writes that key)
+            out.setdefault(port, DEFAULT + port)
         return out
 
     def skill(self, kind: str, b: Located, mark: Mark, prefix: str) -> NodeSpec:
@@ -281,15 +284,15 @@ class _Parser:
                 f"skills: {skill_names()})"
             ) from None
         _check_keys(b, {"params", "ports", "name"}, kind)
-        spec = NodeSpec(
+        name = self.unique(prefix + str(b.get("name", kind)))
+        return NodeSpec(
             kind="skill",
             skill=kind,
-            name=self.unique(prefix + str(b.get("name", kind))),
+            name=name,
             mark=mark,
             params=self.params(cls.Params, b, kind),
-            ports=self.ports(cls, b),
+            ports=self.ports(cls, b, name),
         )
-        return spec
 
 
 def _load_with_includes(path: Path, seen: set[Path]) -> tuple[Located, dict[str, Located]]:
@@ -338,12 +341,30 @@ def parse_tree_file(path: str | Path) -> TreeFile:
 
 
 def check_blackboard(root: NodeSpec) -> None:
-    """Every required input key must be written by some node of the tree."""
+    """Resolve unwired ports, then check every required input key is written by some node.
+
+    An unwired port uses the key of its own name, except an optional input whose key no node
+    writes: that one stays private to its node (an adapted offset must not leak into another
+    task's motion through a shared default key).
+    """
     written: set[str] = set()
     for spec in root.iterate():
         cls = _node_class(spec)
         if cls is not None:
-            written |= {spec.ports[p] for p in cls.OUTPUT_PORTS}
+            for p in cls.OUTPUT_PORTS:
+                spec.ports[p] = spec.ports[p].removeprefix(DEFAULT)
+                written.add(spec.ports[p])
+    for spec in root.iterate():
+        cls = _node_class(spec)
+        if cls is None:
+            continue
+        for port, info in cls.INPUT_PORTS.items():
+            key = spec.ports[port]
+            if key.startswith(DEFAULT):
+                key = key.removeprefix(DEFAULT)
+                if not info.required and key not in written:
+                    key = f"_private/{spec.name}/{port}"
+                spec.ports[port] = key
     for spec in root.iterate():
         cls = _node_class(spec)
         if cls is None:

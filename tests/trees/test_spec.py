@@ -45,6 +45,7 @@ def test_a_valid_tree_loads_with_subtree_parameters(tmp_path: Path) -> None:
     nodes = {n.name: n for n in tf.root.iterate()}
     move = nodes["press/MoveToTaskPose"]
     assert move.params.task == "button_red"
+    # unwired ports use their own keys: retry_adapt writes the offset the motion reads
     assert move.ports == {"board_pose": "board_pose", "offset": "offset"}
     assert nodes["press/PressButton"].params.force == 12.0
     assert "press/press button_red" in nodes
@@ -84,6 +85,25 @@ def test_mistakes_are_reported_with_the_right_line(
     text = str(info.value)
     assert text.startswith(f"{path.resolve()}:{line}:"), text
     assert message in text
+
+
+NO_RETRY = """\
+main: demo
+trees:
+  demo:
+    root:
+      sequence:
+        children:
+          - LocateBoard: {}
+          - MoveToTaskPose: {params: {task: button_red}}
+"""
+
+
+def test_an_unwired_optional_input_nobody_writes_stays_private(tmp_path: Path) -> None:
+    tf = parse_tree_file(write(tmp_path, NO_RETRY))
+    move = next(n for n in tf.root.iterate() if n.skill == "MoveToTaskPose")
+    assert move.ports["offset"] == "_private/MoveToTaskPose/offset"
+    assert move.ports["board_pose"] == "board_pose"
 
 
 def test_bad_yaml_syntax_gives_the_line(tmp_path: Path) -> None:

@@ -10,23 +10,27 @@ trees:
         name: open lid
         children:
           - GripperMove: {name: open fingers, params: {width: 0.03}}
-          - MoveToTaskPose: {name: over tab, params: {task: battery_lid, height: 0.05, symmetric: true}}
+          - MoveToTaskPose:
+              name: over tab
+              params: {task: battery_lid, height: 0.05, nearest: home, symmetric: true,
+                       symmetric_policy: fallback}
           - MoveLinear: {name: down to tab, params: {axis: z, frame: board, distance: -0.05}}
-          - Grasp: {name: grasp tab, params: {width: 0.020, force: 20.0, eps: 0.002}}
+          - Grasp: {name: grasp tab, params: {width: 0.020, force: 10.0, eps: 0.002}}
           # the latch: push the tab 4 mm towards the hinge, then turn the lid about it
           - MoveLinear: {name: unlatch, params: {axis: y, frame: board, distance: 0.004, speed: 0.01}}
-          # past vertical, where gravity keeps the lid open; near the end the hand meets the
-          # upright lid, so up to 30 mm short of the arc's end counts as done
+          # past vertical, where gravity keeps the lid open. The pinch across the tab's ends
+          # is a pivot parallel to the hinge: the hand keeps looking down and the tab turns
+          # between the fingers.
           - MoveArc:
               name: lift lid
               params: {pivot: [0.040, 0.0, 0.0255], axis: [-1.0, 0.0, 0.0], angle_deg: 108.0,
-                       tolerance: 0.03}
+                       turn_hand: false, tolerance: 0.01}
           - GripperMove: {name: release tab, params: {width: 0.08}}
           - MoveLinear: {name: back off, params: {axis: z, frame: board, distance: 0.08, tolerance: 0.01}}
   cell:
-    # either_way: the cell may be gripped with the hand turned either way (the camera on the
-    # hand faces -y or +y); cell 2 must keep the camera off the open lid behind it
-    params: {cell: battery_1, hole: storage_1, either_way: true}
+    # the grip on a cell is symmetric; the nominal way keeps the hand's camera off the open
+    # lid behind the cells, the half-turned one is taken only when the nominal is out of reach
+    params: {cell: battery_1, hole: storage_1}
     root:
       sequence:
         name: ${cell} to ${hole}
@@ -34,7 +38,8 @@ trees:
           - GripperMove: {name: open, params: {width: 0.03}}
           - MoveToTaskPose:
               name: over cell
-              params: {task: "${cell}", height: 0.08, symmetric: "${either_way}"}
+              params: {task: "${cell}", height: 0.08, symmetric: true,
+                       symmetric_policy: fallback}
           - MoveLinear: {name: down to cell, params: {axis: z, frame: board, distance: -0.08}}
           - Grasp: {name: grasp cell, params: {width: 0.0145, force: 30.0, eps: 0.002}}
           - PullOut: {name: pull cell, params: {distance: 0.03, force: 10.0}}
@@ -42,6 +47,7 @@ trees:
           - retry_adapt:
               name: insert cell (Algorithm 1)
               # the fingers centre a cell along their closing axis only: search the plane
+              ports: {offset: "{cell_offset}"}
               params: {n_max: 8, delta: 0.0004, pattern: spiral}
               child:
                 sequence:
@@ -49,6 +55,7 @@ trees:
                   children:
                     - MoveToTaskPose:
                         name: pre-insertion
+                        ports: {offset: "{cell_offset}"}
                         params: {task: "${hole}", height: 0.032, symmetric: true,
                                  planned: false}
                     - Insert: {name: insert, params: {pcac: insert_battery, z_lim: 0.026, t_lim: 3.0}}
@@ -64,7 +71,7 @@ trees:
           - subtree:
               tree: cell
               name: cell 2
-              params: {cell: battery_2, hole: storage_2, either_way: false}
+              params: {cell: battery_2, hole: storage_2}
   batteries_alone:
     root:
       sequence:

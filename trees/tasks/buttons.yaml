@@ -11,7 +11,7 @@ trees:
           - GripperMove: {params: {width: 0.0}}
           - MoveToTaskPose: {params: {task: "${button}", height: 0.05}}
           - MoveLinear: {params: {axis: z, frame: board, distance: -0.05, speed: 0.08}}
-          - PressButton: {params: {force: "${force}", hold_s: 0.3}}
+          - PressButton: {params: {force: "${force}", hold_s: 0.3, reached: 0.8}}
           - MoveLinear: {name: retreat, params: {axis: z, frame: board, distance: 0.05}}
   press_blue_alone:
     root:

@@ -14,12 +14,14 @@ trees:
           # the grip is symmetric; keep room on the wrist for the 90 deg turn to come
           - MoveToTaskPose:
               name: over key
-              params: {task: key, height: 0.06, symmetric: true, wrist_room_deg: -100.0}
+              params: {task: key, height: 0.06, symmetric: true, wrist_room_deg: -100.0,
+                       nearest: home}
           - MoveLinear: {name: down to key, params: {axis: z, frame: board, distance: -0.06}}
           - Grasp: {name: grasp key, params: {width: 0.003, force: 30.0, eps: 0.0025}}
           - MoveLinear: {name: lift key, params: {axis: z, frame: board, distance: 0.06}}
           - retry_adapt:
               name: insert key (Algorithm 1)
+              ports: {offset: "{key_offset}"}
               params: {n_max: 5, delta: 0.0005, axis: x, pattern: alternating}
               child:
                 sequence:
@@ -27,6 +29,7 @@ trees:
                   children:
                     - MoveToTaskPose:
                         name: pre-insertion
+                        ports: {offset: "{key_offset}"}
                         params: {task: keyhole, height: 0.024, planned: false,
                                  symmetric: true, wrist_room_deg: -100.0}
                     - Insert: {name: insert, params: {pcac: insert_key, z_lim: 0.0235, t_lim: 6.0}}

@@ -12,13 +12,14 @@ trees:
           - GripperMove: {name: open, params: {width: 0.03}}
           - MoveToTaskPose:
               name: over plug
-              params: {task: plug_start, height: 0.06, symmetric: true}
+              params: {task: plug_start, height: 0.06, symmetric: true, nearest: home}
           - MoveLinear: {name: down to plug, params: {axis: z, frame: board, distance: -0.06}}
           - Grasp: {name: grasp plug, params: {width: 0.012, force: 60.0, eps: 0.002}}
           - PullOut: {name: pull plug, params: {distance: 0.02, force: 15.0}}
           - MoveLinear: {name: lift plug, params: {axis: z, frame: board, distance: 0.04}}
           - retry_adapt:
               name: insert plug (Algorithm 1)
+              ports: {offset: "{plug_offset}"}
               params: {n_max: 8, delta: 0.0005, pattern: spiral}
               child:
                 sequence:
@@ -26,6 +27,7 @@ trees:
                   children:
                     - MoveToTaskPose:
                         name: pre-insertion
+                        ports: {offset: "{plug_offset}"}
                         params: {task: plug_target, height: 0.019, planned: false,
                                  symmetric: true}
                     - Insert:
