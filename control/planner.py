@@ -162,10 +162,12 @@ class Planner:
         return not self.checker.in_collision(q, self.width)
 
     def _check_endpoint(self, name: str, q: Vec) -> Vec:
-        """Refuse an end outside the joint limits or in collision; an end inside the limits
-        but within the planning margin is moved onto the margin (a few mrad)."""
+        """Refuse an end outside the joint limits or in collision; an end within the planning
+        margin of a limit is moved onto the margin (a few mrad)."""
         model = self.checker.model
-        if np.any(q < model.q_lower - 1e-9) or np.any(q > model.q_upper + 1e-9):
+        # a measured configuration may sit a hair past a limit (the limits are soft
+        # constraints in simulation, and encoders have noise): up to 20 mrad is clipped
+        if np.any(q < model.q_lower - 0.02) or np.any(q > model.q_upper + 0.02):
             raise PlanningError(f"the {name} configuration is outside the joint limits")
         pair = self.checker.colliding_pair(q, self.width)
         if pair is not None:
