@@ -217,7 +217,7 @@ class Planner:
         ss.simplifySolution()
         path = ss.getSolutionPath()
         waypoints = np.array([[s[i] for i in range(N_ARM)] for s in path.getStates()])
-        waypoints[0], waypoints[-1] = q_start, q_goal
+        waypoints[0], waypoints[-1] = q_start_in, q_goal_in
         return PlannedPath(
             waypoints=waypoints,
             planning_time=time.perf_counter() - t0,

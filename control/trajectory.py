@@ -70,6 +70,9 @@ def plan_trajectory(
         raise TrajectoryError(f"need at least 2 waypoints of 7 joints, got shape {wps.shape}")
     if not np.all(np.isfinite(wps)):
         raise TrajectoryError("a waypoint is not finite")
+    # the first waypoint is where the robot is: a hair past a soft limit is clipped onto it
+    if np.all(wps[0] >= model.q_lower - 0.02) and np.all(wps[0] <= model.q_upper + 0.02):
+        wps[0] = np.clip(wps[0], model.q_lower, model.q_upper)
     for i, q in enumerate(wps):
         if not model.within_limits(q):
             raise TrajectoryError(f"waypoint {i} is outside the joint limits: {np.round(q, 4)}")

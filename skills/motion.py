@@ -92,8 +92,10 @@ class MoveToTaskPoseParams(SkillParams):
     planned: bool = True
     #: the grip is symmetric under a half turn about the tool z: both ways are candidates
     symmetric: bool = False
-    #: with ``symmetric``: take the way turned least from the hand's present orientation, or
-    #: the nominal way unless it is out of reach (then the half-turned one)
+    #: further candidate turns of the grip about the tool z, deg (a round part: any turn)
+    turns_deg: tuple[float, ...] = ()
+    #: with several candidates: take the one turned least from the hand's present
+    #: orientation, or the first in order (nominal, turns_deg, half turn) that is in reach
     symmetric_policy: Literal["least_turn", "fallback"] = "least_turn"
     #: joint 7 (the tool roll) must keep this much travel after arriving, deg; negative is
     #: towards its lower limit (a later turn of the tool about -z needs it)
@@ -136,8 +138,8 @@ class MoveToTaskPose(_JointMotion):
         lift = make_T(np.eye(3), [0.0, 0.0, p.height])
         tb_T = lift @ self.ctx.task_poses.tb_T(p.task)
         goal = base_T_task(board, tb_T, make_T(np.eye(3), offset))
-        half_turn = make_T(rot_z(np.pi), [0.0, 0.0, 0.0])
-        candidates = [goal, goal @ half_turn] if p.symmetric else [goal]
+        turns = [0.0, *p.turns_deg] + ([180.0] if p.symmetric else [])
+        candidates = [goal @ make_T(rot_z(np.radians(t)), [0.0, 0.0, 0.0]) for t in turns]
         state = self.ctx.robot.state()
         model = self.ctx.model
         room = np.radians(p.wrist_room_deg)
