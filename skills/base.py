@@ -17,6 +17,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 import py_trees
+import yaml
 from py_trees.common import Status
 from py_trees.ports import PortsMixin
 
@@ -54,14 +55,17 @@ class Skill(PortsMixin, py_trees.behaviour.Behaviour):
         name: str | None = None,
         ctx: SkillContext | None = None,
         params: SkillParams | None = None,
+        behaviour_class_name: str | None = None,
         **kwargs: Any,
     ) -> None:
-        super().__init__(name=name or type(self).__name__)
+        super().__init__(
+            name=name or type(self).__name__, behaviour_class_name=behaviour_class_name
+        )
         if ctx is None:
             raise TypeError(f"{type(self).__name__} needs a SkillContext (ctx=...)")
         self.ctx = ctx
         if params is None:
-            params = build(self.Params, kwargs, f"skill {self.name}")
+            params = build(self.Params, coerce_strings(self.Params, kwargs), f"skill {self.name}")
         elif kwargs:
             raise TypeError("give either params or keyword parameters, not both")
         self.params = params
@@ -167,6 +171,28 @@ class Skill(PortsMixin, py_trees.behaviour.Behaviour):
             default = f.default if f.default is not dataclasses.MISSING else "(required)"
             out.append((f.name, str(f.type), default))
         return out
+
+
+def coerce_strings(cls: type, values: dict[str, Any]) -> dict[str, Any]:
+    """Parameters given as text (XML attributes: "0.5", "true", "0.04;0;0.02") as YAML values,
+    except for the fields that are strings."""
+    text_fields = {
+        f.name for f in dataclasses.fields(cls) if "str" in str(f.type) or "Literal" in str(f.type)
+    }
+    seq_fields = {f.name for f in dataclasses.fields(cls) if "tuple" in str(f.type)}
+    out = {}
+    for key, value in values.items():
+        if isinstance(value, str) and key not in text_fields:
+            if ";" in value:
+                value = [yaml.safe_load(v) for v in value.split(";")]
+            elif value.strip() == "" and key in seq_fields:
+                value = []
+            else:
+                value = yaml.safe_load(value)
+                if key in seq_fields and not isinstance(value, list):
+                    value = [value]
+        out[key] = value
+    return out
 
 
 def as_pose(value: Any) -> np.ndarray:

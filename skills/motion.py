@@ -88,7 +88,8 @@ class _JointMotion(Skill):
 class MoveToTaskPoseParams(SkillParams):
     task: str = ""
     height: float = field(default=0.0, metadata=bounds(lo=0.0, hi=1.0))
-    offset: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    #: a fixed shift of the goal in the task frame, m (the ``offset`` port adds to it)
+    shift: tuple[float, float, float] = (0.0, 0.0, 0.0)
     planned: bool = True
     #: the grip is symmetric under a half turn about the tool z: both ways are candidates
     symmetric: bool = False
@@ -131,7 +132,7 @@ class MoveToTaskPose(_JointMotion):
     def start(self) -> None:
         p = self.params
         board = as_pose(self.input("board_pose"))
-        offset = np.asarray(p.offset, dtype=float)
+        offset = np.asarray(p.shift, dtype=float)
         adapted = self.optional_input("offset")
         if adapted is not None:
             offset = offset + np.asarray(adapted, dtype=float)

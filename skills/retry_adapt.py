@@ -71,10 +71,15 @@ class RetryAdaptPose(PortsMixin, py_trees.decorators.Decorator):
         child: py_trees.behaviour.Behaviour,
         ctx: SkillContext | None = None,
         params: RetryAdaptPoseParams | None = None,
+        behaviour_class_name: str | None = None,
         **kwargs,
     ) -> None:
-        super().__init__(name=name, child=child)
-        self.params = params if params is not None else build(self.Params, kwargs, f"{name}")
+        super().__init__(name=name, child=child, behaviour_class_name=behaviour_class_name)
+        if params is None:
+            from skills.base import coerce_strings
+
+            params = build(self.Params, coerce_strings(self.Params, kwargs), f"{name}")
+        self.params = params
         self.ctx = ctx
         self.failures = 0
         self.offset = np.zeros(3)

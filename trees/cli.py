@@ -80,13 +80,21 @@ def _show(args: argparse.Namespace) -> int:
     from trees.spec import parse_tree_file
 
     spec = parse_tree_file(resolve_tree(args.tree))
-    if args.dot:
-        out = Path(args.dot)
-        if not out.parent.exists():
-            raise InputError(f"{out}: folder {out.parent} does not exist")
-        out.write_text(show.dot(spec.root))
-        print(f"wrote {out}")
-    else:
+    outputs = [(args.dot, lambda: show.dot(spec.root))]
+    if args.xml:
+        from trees.export import to_xml
+
+        outputs.append((args.xml, lambda: to_xml(spec.root, spec.main)))
+    written = False
+    for target, render in outputs:
+        if target:
+            out = Path(target)
+            if not out.parent.exists():
+                raise InputError(f"{out}: folder {out.parent} does not exist")
+            out.write_text(render())
+            print(f"wrote {out}")
+            written = True
+    if not written:
         print(show.unicode(spec.root))
     return EXIT_OK
 
@@ -153,6 +161,7 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("show", help="print a tree, or write it as Graphviz")
     _add_tree_arg(p)
     p.add_argument("--dot", metavar="FILE", help="write Graphviz dot")
+    p.add_argument("--xml", metavar="FILE", help="write BehaviorTree.CPP v4 XML (Groot)")
     p.set_defaults(handler=_show)
 
     p = sub.add_parser("detect", help="the Board Detector alone, against ground truth")

@@ -73,7 +73,9 @@ def run_tree(tree_path: str | Path, options: RunOptions) -> dict[str, Any]:
     from sim.world import World  # the simulator only here: skills never import it
 
     wall0 = time.perf_counter()
-    spec = parse_tree_file(tree_path)
+    tree_path = Path(tree_path)
+    is_xml = tree_path.suffix.lower() == ".xml"
+    spec = None if is_xml else parse_tree_file(tree_path)
     py_trees.blackboard.Blackboard.clear()  # py_trees' blackboard is global: a fresh run
     world = World(seed=options.seed)
     out = options.out
@@ -84,7 +86,12 @@ def run_tree(tree_path: str | Path, options: RunOptions) -> dict[str, Any]:
 
     ctx = SkillContext(robot=world.robot, gripper=world.gripper, camera=world.camera, events=event)
     ctx.extras["detect"] = make_detector(ctx)
-    root = build_node(spec.root, ctx)
+    if spec is None:  # BehaviorTree.CPP XML, through py_trees' own parser
+        from trees.export import load_xml
+
+        root = load_xml(tree_path, ctx)
+    else:
+        root = build_node(spec.root, ctx)
     if options.on_start is not None:
         options.on_start(world, ctx)
     failure: dict[str, str] | None = None
@@ -114,7 +121,7 @@ def run_tree(tree_path: str | Path, options: RunOptions) -> dict[str, Any]:
     if not options.quiet:
         print(py_trees.display.unicode_tree(root, show_status=True), file=out)
     report = make_report(
-        spec.path, options.seed, world, ctx, status, failure, time.perf_counter() - wall0
+        tree_path.resolve(), options.seed, world, ctx, status, failure, time.perf_counter() - wall0
     )
     world.close()
     return report
