@@ -4,9 +4,11 @@ from __future__ import annotations
 
 import argparse
 import json
+import sys
 from pathlib import Path
 
 from configs.errors import InputError
+from trees.live import LiveTree, chain
 from trees.paths import resolve_tree
 from trees.runner import RunOptions, run_tree
 
@@ -16,13 +18,16 @@ def run(args: argparse.Namespace) -> int:
     report_path = Path(args.report) if args.report else None
     if report_path is not None and not report_path.parent.exists():
         raise InputError(f"{report_path}: folder {report_path.parent} does not exist")
-    options = RunOptions(seed=args.seed, quiet=args.quiet)
+    live = LiveTree() if not args.quiet and sys.stdout.isatty() else None
+    # on a terminal the live tree replaces the scrolling event lines
+    options = RunOptions(seed=args.seed, quiet=args.quiet or live is not None)
     recorder = None
     if args.rrd or args.spawn:
         from trees.recording import Recorder
 
         recorder = Recorder(rrd=args.rrd, spawn=args.spawn, tree=str(tree), seed=args.seed)
-        options.on_start, options.on_tick = recorder.on_start, recorder.on_tick
+    options.on_start = chain(live and live.on_start, recorder and recorder.on_start)
+    options.on_tick = chain(live and live.on_tick, recorder and recorder.on_tick)
     report = run_tree(tree, options)
     if recorder is not None:
         recorder.close(report)
