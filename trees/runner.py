@@ -13,7 +13,7 @@ import traceback
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, TextIO
+from typing import TYPE_CHECKING, Any, TextIO
 
 import numpy as np
 import py_trees
@@ -23,6 +23,9 @@ from control.transforms import rotation_angle, yaw_of
 from skills.context import SkillContext
 from trees.build import build_node
 from trees.spec import parse_tree_file
+
+if TYPE_CHECKING:
+    from sim.faults import Faults
 
 TICK_S = 0.01
 TIME_LIMIT_S = 600.0
@@ -38,6 +41,8 @@ class RunOptions:
     on_start: Callable[[Any, SkillContext], None] | None = None
     #: called after every tick with (world, ctx, root)
     on_tick: Callable[[Any, SkillContext, py_trees.behaviour.Behaviour], None] | None = None
+    #: perturbations of this run's world and detector mount (rgc bench); None: nominal
+    faults: Faults | None = None
 
 
 def _pose_summary(T: np.ndarray | None) -> dict[str, Any] | None:
@@ -46,8 +51,11 @@ def _pose_summary(T: np.ndarray | None) -> dict[str, Any] | None:
     return {"xyz": [float(v) for v in T[:3, 3]], "yaw_deg": float(np.degrees(yaw_of(T)))}
 
 
-def make_detector(ctx: SkillContext) -> Callable[[object], np.ndarray]:
-    """The Board Detector with the calibrated hand-eye mount (perception), as skills see it.
+def make_detector(
+    ctx: SkillContext, faults: Faults | None = None
+) -> Callable[[object], np.ndarray]:
+    """The Board Detector with the calibrated hand-eye mount (perception), as skills see it;
+    ``faults`` may put an error into that mount.
 
     The last detection is kept in ``ctx.extras["last_detection"]`` for the recording.
     """
@@ -58,6 +66,8 @@ def make_detector(ctx: SkillContext) -> Callable[[object], np.ndarray]:
     config = load_detector_config()
     detector = BoardDetector(config)
     ee_T_cam = load_hand_eye().ee_T_cam.T
+    if faults is not None:
+        ee_T_cam = faults.detector_mount(ee_T_cam)
     ctx.extras["overhead"] = config.overhead.T
 
     def detect(frame) -> np.ndarray:
@@ -77,7 +87,10 @@ def run_tree(tree_path: str | Path, options: RunOptions) -> dict[str, Any]:
     is_xml = tree_path.suffix.lower() == ".xml"
     spec = None if is_xml else parse_tree_file(tree_path)
     py_trees.blackboard.Blackboard.clear()  # py_trees' blackboard is global: a fresh run
-    world = World(seed=options.seed)
+    if options.faults is None:
+        world = World(seed=options.seed)
+    else:
+        world = options.faults.make_world(options.seed)
     out = options.out
 
     def event(t: float, who: str, text: str) -> None:
@@ -85,7 +98,7 @@ def run_tree(tree_path: str | Path, options: RunOptions) -> dict[str, Any]:
             print(f"[{t:7.2f} s] {who}: {text}", file=out, flush=True)
 
     ctx = SkillContext(robot=world.robot, gripper=world.gripper, camera=world.camera, events=event)
-    ctx.extras["detect"] = make_detector(ctx)
+    ctx.extras["detect"] = make_detector(ctx, options.faults)
     if spec is None:  # BehaviorTree.CPP XML, through py_trees' own parser
         from trees.export import load_xml
 

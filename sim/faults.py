@@ -1,0 +1,299 @@
+"""Fault profiles (configs/faults.yaml): perturbations drawn per seed, for ``rgc bench``.
+
+A profile names ranges; ``draw_faults(profile, seed)`` draws one run's values from a generator
+seeded by the seed alone, on a stream apart from the World's own (so ``nominal`` leaves a run
+exactly as ``rgc run --seed`` has it, and a seed draws the same faults in any process).
+``Faults`` applies them without touching the simulator's physics: to the WorldConfig (camera
+noise, fingertip pad friction), to the board's pose (a shim under it), to the scene spec before
+it compiles (free objects displaced inside their holders) and to the calibrated hand-eye mount
+that the Board Detector uses (the camera's true mount stays where it is).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import cv2
+import mujoco
+import numpy as np
+from numpy.typing import NDArray
+
+from configs import config_path
+from configs.errors import InputError
+from configs.schema import bounds, load
+from control.transforms import R_to_quat, make_T, quat_to_R, rot_z
+from sim.scene import SceneExtras, WorldConfig, load_world_config, sample_board_pose
+from sim.taskboard_config import TaskBoardConfig
+from sim.world import World
+
+Range = tuple[float, float]
+#: spawn key of the faults' random stream (the World draws from ``default_rng(seed)`` itself)
+_STREAM = 0xFA17
+
+
+def _check_ranges(obj: Any) -> None:
+    for f in dataclasses.fields(obj):
+        r = getattr(obj, f.name)
+        if isinstance(r, tuple) and len(r) == 2 and r[0] > r[1]:
+            raise ValueError(f"{f.name}: lower bound {r[0]} exceeds upper bound {r[1]}")
+
+
+@dataclass(frozen=True)
+class CameraFault:
+    """Camera noise drawn per run, replacing camera.yaml's (``None``: keep it)."""
+
+    depth_subpixel_px: Range | None = field(default=None, metadata=bounds(lo=0.0))
+    depth_dropout: Range | None = field(default=None, metadata=bounds(lo=0.0, hi=1.0))
+    color_gain: Range | None = field(default=None, metadata=bounds(lo=0.0, open_lo=True))
+    color_sigma: Range | None = field(default=None, metadata=bounds(lo=0.0))
+
+    def __post_init__(self) -> None:
+        _check_ranges(self)
+
+
+@dataclass(frozen=True)
+class HandEyeFault:
+    """An error of the calibrated mount: magnitudes drawn per run, directions at random."""
+
+    translation_mm: Range = field(default=(0.0, 0.0), metadata=bounds(lo=0.0))
+    rotation_deg: Range = field(default=(0.0, 0.0), metadata=bounds(lo=0.0, hi=180.0))
+
+    def __post_init__(self) -> None:
+        _check_ranges(self)
+
+
+@dataclass(frozen=True)
+class ObjectsFault:
+    """Key, plug and cells displaced in their holders.
+
+    Attributes:
+        clearance_fraction: each offset along a board axis lies within +- this fraction of the
+            holder's clearance per side; key and plug turn about their axis by at most what the
+            rest of the clearance leaves (their corners move by less than the clearance).
+    """
+
+    clearance_fraction: float = field(default=0.7, metadata=bounds(lo=0.0, hi=1.0))
+
+
+@dataclass(frozen=True)
+class FingersFault:
+    """Fingertip pads with scaled sliding friction (robot.yaml ``hand.pad.friction[0]``)."""
+
+    pad_friction_scale: Range = field(default=(1.0, 1.0), metadata=bounds(lo=0.0, open_lo=True))
+
+    def __post_init__(self) -> None:
+        _check_ranges(self)
+
+
+@dataclass(frozen=True)
+class BoardFault:
+    """The board raised on a shim, its x, y and yaw as the seed draws them."""
+
+    shim_mm: Range = field(default=(0.0, 0.0), metadata=bounds(lo=0.0, hi=100.0))
+
+    def __post_init__(self) -> None:
+        _check_ranges(self)
+
+
+@dataclass(frozen=True)
+class FaultProfile:
+    """One named profile of configs/faults.yaml; a section left out is not perturbed."""
+
+    description: str = ""
+    camera: CameraFault | None = None
+    hand_eye: HandEyeFault | None = None
+    objects: ObjectsFault | None = None
+    fingers: FingersFault | None = None
+    board: BoardFault | None = None
+
+
+@dataclass(frozen=True)
+class FaultsFile:
+    """configs/faults.yaml."""
+
+    profiles: dict[str, FaultProfile]
+
+    def __post_init__(self) -> None:
+        if "nominal" not in self.profiles:
+            raise ValueError("profiles: a 'nominal' profile is required")
+
+
+def load_fault_profiles(path: str | Path | None = None) -> dict[str, FaultProfile]:
+    """Every profile of configs/faults.yaml (or ``path``), by name.
+
+    Raises:
+        ConfigError: naming the file and the key of the first bad value.
+    """
+    return load(FaultsFile, path or config_path("faults.yaml")).profiles
+
+
+def load_fault_profile(name: str, path: str | Path | None = None) -> FaultProfile:
+    """The profile ``name`` of configs/faults.yaml (or ``path``).
+
+    Raises:
+        InputError: no such profile (the message lists those that exist).
+    """
+    profiles = load_fault_profiles(path)
+    if name not in profiles:
+        raise InputError(f"unknown fault profile '{name}'; faults.yaml has {sorted(profiles)}")
+    return profiles[name]
+
+
+@dataclass(frozen=True)
+class Faults:
+    """One run's drawn perturbations, in report units; ``Faults()`` is the nominal world.
+
+    Attributes:
+        depth_subpixel_px, depth_dropout, color_gain, color_sigma: camera noise replacing
+            camera.yaml's.
+        pad_friction_scale: times the pads' sliding friction.
+        hand_eye_mm, hand_eye_deg: the calibrated mount's error, ``cam_T_cam'``: a translation
+            (mm) and a rotation vector (deg), in the camera frame.
+        objects: per free body, its displacement in the holder: board-frame dx, dy (mm) and a
+            turn about the board normal (deg).
+        shim_mm: the board's rise above the table.
+    """
+
+    depth_subpixel_px: float | None = None
+    depth_dropout: float | None = None
+    color_gain: float | None = None
+    color_sigma: float | None = None
+    pad_friction_scale: float | None = None
+    hand_eye_mm: tuple[float, float, float] | None = None
+    hand_eye_deg: tuple[float, float, float] | None = None
+    objects: dict[str, tuple[float, float, float]] = field(default_factory=dict)
+    shim_mm: float = 0.0
+
+    def as_dict(self) -> dict[str, Any]:
+        """The drawn values that differ from nominal (JSON-ready)."""
+        out: dict[str, Any] = {}
+        for f in dataclasses.fields(self):
+            v = getattr(self, f.name)
+            if v is None or v == f.default or (f.name == "objects" and not v):
+                continue
+            out[f.name] = {k: list(t) for k, t in v.items()} if f.name == "objects" else v
+            if isinstance(v, tuple):
+                out[f.name] = list(v)
+        return out
+
+    # -- applying them -----------------------------------------------------------------------
+    def world_config(self, base: WorldConfig) -> WorldConfig:
+        """``base`` with this run's camera noise and pad friction."""
+        noise = base.camera.noise
+        depth = _replace(noise.depth, subpixel=self.depth_subpixel_px, dropout=self.depth_dropout)
+        color = _replace(noise.color, gain=self.color_gain, sigma=self.color_sigma)
+        camera = base.camera
+        if depth is not noise.depth or color is not noise.color:
+            noise = dataclasses.replace(noise, enabled=True, depth=depth, color=color)
+            camera = dataclasses.replace(camera, noise=noise)
+        robot = base.robot
+        if self.pad_friction_scale is not None:
+            pad = robot.hand.pad
+            sliding, *rest = pad.friction
+            pad = dataclasses.replace(pad, friction=(sliding * self.pad_friction_scale, *rest))
+            hand = dataclasses.replace(robot.hand, pad=pad)
+            robot = dataclasses.replace(robot, hand=hand)
+        return dataclasses.replace(base, camera=camera, robot=robot)
+
+    def board_pose(self, seed: int, config: WorldConfig) -> NDArray[np.float64] | None:
+        """``base_T_board`` on the shim, or ``None`` (the World draws the pose itself)."""
+        if self.shim_mm == 0.0:
+            return None
+        # the World's own first draw for this seed: the nominal x, y and yaw
+        top = config.board.housing.size[2]
+        base_T_board = sample_board_pose(np.random.default_rng(seed), config.cell.placement, top)
+        base_T_board[2, 3] += self.shim_mm * 1e-3
+        return base_T_board
+
+    def scene_extras(self) -> SceneExtras | None:
+        """Displaces the free objects in the scene spec (after the board is added)."""
+        if not self.objects:
+            return None
+        objects = dict(self.objects)
+
+        def displace(spec: mujoco.MjSpec) -> None:
+            world_R_board = quat_to_R(spec.body("board").quat)
+            for name, (dx_mm, dy_mm, yaw_deg) in objects.items():
+                body = spec.body(name)
+                shift = world_R_board @ np.array([dx_mm, dy_mm, 0.0]) * 1e-3
+                turn = world_R_board @ rot_z(math.radians(yaw_deg)) @ world_R_board.T
+                body.pos = (np.asarray(body.pos) + shift).tolist()
+                body.quat = R_to_quat(turn @ quat_to_R(body.quat)).tolist()
+
+        return displace
+
+    def make_world(self, seed: int, config: WorldConfig | None = None) -> World:
+        """The World of ``seed`` with these faults (``config``: default the shipped one)."""
+        cfg = self.world_config(config or load_world_config())
+        return World(seed, cfg, self.board_pose(seed, cfg), extras=self.scene_extras())
+
+    def detector_mount(self, ee_T_cam: NDArray[np.float64]) -> NDArray[np.float64]:
+        """The calibrated mount as this run's (wrong) calibration has it: ``ee_T_cam @ E``."""
+        if self.hand_eye_mm is None and self.hand_eye_deg is None:
+            return ee_T_cam
+        rotvec = np.radians(self.hand_eye_deg or (0.0, 0.0, 0.0))
+        R, _ = cv2.Rodrigues(rotvec.reshape(3, 1))
+        t = np.asarray(self.hand_eye_mm or (0.0, 0.0, 0.0)) * 1e-3
+        return ee_T_cam @ make_T(R, t)
+
+
+def _replace(obj: Any, **values: float | None) -> Any:
+    """``obj`` with the values that are not None; ``obj`` itself if there are none."""
+    given = {k: v for k, v in values.items() if v is not None}
+    return dataclasses.replace(obj, **given) if given else obj
+
+
+def _holders(board: TaskBoardConfig) -> list[tuple[str, float, tuple[float, float] | None]]:
+    """Free body, its clearance per side (m), the half sizes that turn in the holder (m)."""
+    key, eth, bat = board.key, board.ethernet, board.battery
+    return [
+        ("key", key.holder_clearance, (key.blade_size[0] / 2, key.blade_size[1] / 2)),
+        ("plug", eth.clearance, (eth.body_size[0] / 2, eth.body_size[1] / 2)),
+        ("battery_1", bat.hole_clearance, None),  # round: a turn changes nothing
+        ("battery_2", bat.hole_clearance, None),
+    ]
+
+
+def _direction(rng: np.random.Generator) -> NDArray[np.float64]:
+    v = rng.standard_normal(3)
+    return v / np.linalg.norm(v)
+
+
+def draw_faults(profile: FaultProfile, seed: int, board: TaskBoardConfig | None = None) -> Faults:
+    """This seed's perturbations under ``profile`` (``board``: default the shipped one)."""
+    rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(_STREAM,)))
+    drawn: dict[str, Any] = {}
+
+    def uniform(r: Range) -> float:
+        return float(rng.uniform(r[0], r[1]))
+
+    if (cam := profile.camera) is not None:
+        for name in ("depth_subpixel_px", "depth_dropout", "color_gain", "color_sigma"):
+            r = getattr(cam, name)
+            if r is not None:
+                drawn[name] = uniform(r)
+    if (he := profile.hand_eye) is not None:
+        t = uniform(he.translation_mm) * _direction(rng)
+        w = uniform(he.rotation_deg) * _direction(rng)
+        drawn["hand_eye_mm"] = tuple(float(v) for v in t)
+        drawn["hand_eye_deg"] = tuple(float(v) for v in w)
+    if (obj := profile.objects) is not None:
+        board = board or load_world_config().board
+        frac, objects = obj.clearance_fraction, {}
+        for name, clearance, half in _holders(board):
+            dx, dy = rng.uniform(-frac * clearance, frac * clearance, size=2)
+            yaw = 0.0
+            if half is not None:  # corners move by at most r * yaw, the clearance left over
+                yaw_max = (1.0 - frac) * clearance / math.hypot(*half)
+                yaw = float(rng.uniform(-yaw_max, yaw_max))
+            objects[name] = (float(dx) * 1e3, float(dy) * 1e3, math.degrees(yaw))
+        drawn["objects"] = objects
+    if (fingers := profile.fingers) is not None:
+        drawn["pad_friction_scale"] = uniform(fingers.pad_friction_scale)
+    if (b := profile.board) is not None:
+        drawn["shim_mm"] = uniform(b.shim_mm)
+    return Faults(**drawn)
