@@ -34,6 +34,8 @@ from sim.taskboard import TaskBoardSensors
 from sim.truth import Truth
 
 _STATE_SPEC = mujoco.mjtState.mjSTATE_INTEGRATION
+#: the board's firmware samples its switches every this many 1 ms cycles (200 Hz)
+JUDGE_EVERY = 5
 
 
 class RobotFault(RgcError):
@@ -49,6 +51,7 @@ class WorldSnapshot:
     judge: JudgeMemory
     rng_state: dict[str, Any]
     tau_commanded: NDArray[np.float64]
+    cycles: int
 
 
 class SimRobot:
@@ -66,6 +69,7 @@ class SimRobot:
         self.controller: Controller | None = None
         self.tau_commanded = np.zeros(7)
         self._zero = np.zeros(7)
+        self._cycles = 0
         self._engage_brakes(True)
 
     # -- the Robot protocol ------------------------------------------------------------------
@@ -115,7 +119,8 @@ class SimRobot:
         d.ctrl[self._act] = tau
         d.ctrl[self._finger_act] = w.gripper.update(TIMESTEP)
         mujoco.mj_step(w.model, d)
-        if w.sensors is not None:
+        self._cycles += 1
+        if w.sensors is not None and self._cycles % JUDGE_EVERY == 0:
             w.judge.update(float(d.time), w.sensors.read(d))
 
 
@@ -225,6 +230,7 @@ class World:
             judge=self.judge.snapshot(),
             rng_state=self.rng.bit_generator.state,
             tau_commanded=self.robot.tau_commanded.copy(),
+            cycles=self.robot._cycles,
         )
 
     def restore(self, snap: WorldSnapshot) -> None:
@@ -239,6 +245,7 @@ class World:
         self.rng.bit_generator.state = snap.rng_state
         self.robot.set_controller(None)
         self.robot.tau_commanded = snap.tau_commanded.copy()
+        self.robot._cycles = snap.cycles
 
     def reset(self) -> None:
         """Back to t = 0 of this seed: objects in their holders, arm at home, judge cleared."""
