@@ -42,8 +42,9 @@ tasks:
     force: {z: 6.0}
     wiggle: {enabled: true, frequency_hz: 2.0, amplitude_deg: 1.5}
   turn_key:
+    # keep pressing the key home while turning: the tumbler lets go only past 19 of 20 mm
     stiffness: {z: 0.0, rz: 0.0}
-    force: {z: 3.0, rz: 0.25}
+    force: {z: 6.0, rz: 0.25}
   insert_plug:
     stiffness: {z: 0.0}
     force: {z: 8.0}
