@@ -17,7 +17,7 @@ trees:
               params: {task: key, height: 0.06, symmetric: true, wrist_room_deg: -100.0,
                        nearest: home}
           - MoveLinear: {name: down to key, params: {axis: z, frame: board, distance: -0.06}}
-          - Grasp: {name: grasp key, params: {width: 0.003, force: 30.0, eps: 0.0025}}
+          - Grasp: {name: grasp key, params: {width: 0.003, force: 60.0, eps: 0.0025}}
           - MoveLinear: {name: lift key, params: {axis: z, frame: board, distance: 0.06}}
           - retry_adapt:
               name: insert key (Algorithm 1)
@@ -32,7 +32,7 @@ trees:
                         ports: {offset: "{key_offset}"}
                         params: {task: keyhole, height: 0.024, planned: false,
                                  symmetric: true, wrist_room_deg: -100.0}
-                    - Insert: {name: insert, params: {pcac: insert_key, z_lim: 0.0235, t_lim: 6.0}}
+                    - Insert: {name: insert, params: {pcac: insert_key, z_lim: 0.0238, t_lim: 6.0}}
           # +90 deg about the board normal = -90 deg about the hand z, which points down
           - Turn: {name: turn key, params: {angle_deg: -90.0, torque: 0.3}}
           - GripperMove: {name: release key, params: {width: 0.03}}
