@@ -51,6 +51,12 @@ def _run(args: argparse.Namespace) -> int:
     return run(args)
 
 
+def _bench(args: argparse.Namespace) -> int:
+    from trees.commands.bench import run
+
+    return run(args)
+
+
 def _detect(args: argparse.Namespace) -> int:
     from trees.commands.detect import run
 
@@ -152,7 +158,17 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--seed-base", type=int, default=0, help="first seed")
     p.add_argument("--workers", type=int, default=None, help="parallel processes")
     p.add_argument("--out", metavar="DIR", default="bench-out", help="output folder")
-    p.set_defaults(handler=_needs_tree)
+    p.add_argument(
+        "--faults",
+        metavar="PROFILE",
+        default="nominal",
+        help="fault profile of configs/faults.yaml (default: nominal)",
+    )
+    p.add_argument(
+        "--rrd-failures", action="store_true", help="rerun recordings of failed runs (DIR/failures)"
+    )
+    p.add_argument("--ray", metavar="ADDRESS", help="run on this Ray cluster (extra rgc[ray])")
+    p.set_defaults(handler=_bench)
 
     p = sub.add_parser("validate", help="check a tree (schema, skills, ports); no simulation")
     p.add_argument("tree", metavar="TREE", help="YAML behavior tree")

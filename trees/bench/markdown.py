@@ -1,0 +1,181 @@
+"""summary.md: the bench's summary as Markdown tables beside the paper's, with its figures."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from trees.bench.summary import PAPER_TABLE_I, PAPER_TABLE_II, TASKS
+
+DASH = "–"
+
+
+def _num(v: float | None, digits: int = 1) -> str:
+    return DASH if v is None else f"{v:.{digits}f}"
+
+
+def _pm(s: dict[str, float | None], digits: int) -> str:
+    if s["mean"] is None:
+        return DASH
+    return f"{s['mean']:.{digits}f} ± {s['std']:.{digits}f} (max {s['max']:.{digits}f})"
+
+
+def _seeds(seeds: list[int]) -> str:
+    """``0–19`` for a contiguous range, else the list."""
+    if not seeds:
+        return "none"
+    if seeds == list(range(seeds[0], seeds[0] + len(seeds))) and len(seeds) > 2:
+        return f"{seeds[0]}–{seeds[-1]}"
+    return ", ".join(map(str, seeds))
+
+
+def _clock(seconds: float) -> str:
+    m, s = divmod(round(seconds), 60)
+    return f"{m} min {s:02d} s" if m else f"{s} s"
+
+
+def render(s: dict[str, Any], figures: dict[str, str]) -> str:
+    """The Markdown of summary ``s``; ``figures`` maps a figure's role to its file name."""
+    n, t2, t1 = s["runs"], s["table_ii"], s["table_i"]
+    timing = s["timing"]
+    lines = [
+        f"# rgc bench: `{s['tree_name']}`, fault profile `{s['profile']}`, {n} runs",
+        "",
+        f"- Tree: `{s['tree']}`",
+        f"- Fault profile `{s['profile']}`: {s['profile_description'] or DASH}",
+        f"- Seeds: {_seeds(s['seeds'])}",
+        f"- Runs: {s['succeeded_runs']}/{n} succeeded (tree status), "
+        f"{s['complete_trials']}/{n} complete trials (judge stopped on the red button)",
+        f"- Wall time: {_clock(timing['wall_time_s'])} on {timing['workers']} "
+        f"{timing['backend']}; per run {_num(s['run_wall_time_s']['mean'])} s wall, "
+        f"{_num(s['run_sim_time_s']['mean'])} s simulated (means)",
+        "",
+        "## Table II: success rate per task [%] (judge) and trial time [s]",
+        "",
+        "| | Button | Key | LAN | Battery | Time [s] |",
+        "|---|---|---|---|---|---|",
+    ]
+    rates = [_num(t2[task]["rate_pct"]) for task in TASKS]
+    tt = t2["trial_time_s"]
+    time_cell = (
+        DASH
+        if tt["mean"] is None
+        else f"{tt['mean']:.1f} mean, {tt['median']:.1f} median ({tt['n']} trials)"
+    )
+    lines.append(
+        f"| **this bench** ({s['profile']}, {n} runs) | " + " | ".join(rates) + f" | {time_cell} |"
+    )
+    for who, row in PAPER_TABLE_II.items():
+        lines.append(f"| paper: {who} (10 runs) | " + " | ".join(f"{v:g}" for v in row) + " |")
+    lines += [
+        "",
+        "Counted as the paper does: successful task executions over attempts, every run an "
+        "attempt of every task (also when the tree stopped before it). The judge is the board's "
+        "firmware: it latches the stop button only once every task is done, and the trial time "
+        "is that of the complete trials.",
+        "",
+        "| task | judge events | successes / attempts | runs with all of them |",
+        "|---|---|---|---|",
+    ]
+    for task in TASKS:
+        row = t2[task]
+        lines.append(
+            f"| {task} | {', '.join(row['events'])} | {row['successes']}/{row['attempts']} "
+            f"| {row['runs_all']}/{n} |"
+        )
+    lines += ["", _figure(figures, "success", "success per task"),
+              _figure(figures, "trial_time", "trial time")]  # fmt: skip
+    lines += [
+        "",
+        "## Table I: board pose error (Board Detector, eq. (1))",
+        "",
+        "| | translational error [mm] | rotational error [deg] | runs |",
+        "|---|---|---|---|",
+        f"| **this bench** | {_pm(t1['trans_mm'], 2)} | {_pm(t1['rot_deg'], 3)} "
+        f"| {t1['n']}/{n} localised |",
+    ]
+    for who, (tm, ts, rm, rs) in PAPER_TABLE_I.items():
+        lines.append(f"| paper: {who} | {tm:g} ± {ts:g} | {rm:g} ± {rs:g} | 8 |")
+    lines += ["", "Mean ± sample standard deviation against the simulator's true board pose.",
+              "", _figure(figures, "pose_error", "board pose error")]  # fmt: skip
+    lines += _retries(s["retry_adapt"])
+    lines += _agreement(s["agreement"], n)
+    lines += _failures(s["failures"])
+    if s.get("recordings"):
+        lines += ["", "## Recordings of the failed runs", ""]
+        for rec in s["recordings"]:
+            lines.append(
+                f"- seed {rec['seed']}: `{rec['rrd']}`"
+                + ("" if rec["reproduced"] else " (the recorded run ended differently)")
+            )
+    lines += ["", "## Seeds", "", f"All: {_seeds(s['seeds'])}.",
+              f"Failed: {_seeds(s['failed_seeds'])}.", ""]  # fmt: skip
+    return "\n".join(lines)
+
+
+def _figure(figures: dict[str, str], role: str, alt: str) -> str:
+    return f"![{alt}]({figures[role]})" if role in figures else ""
+
+
+def _retries(rows: list[dict[str, Any]]) -> list[str]:
+    out = ["", "## RetryAdaptPose (Algorithm 1): retries", ""]
+    if not rows:
+        return [*out, "No RetryAdaptPose node ran."]
+    out += [
+        "| node | runs | runs with retries | retries (most attempts) | saved the task "
+        "| exhausted |",
+        "|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        out.append(
+            f"| {r['node']} | {r['runs']} | {r['retried_runs']} | {r['retries']} "
+            f"({r['max_attempts']}) | {r['saved']} | {r['exhausted']} |"
+        )
+    out += [
+        "",
+        "Saved: succeeded after at least one retry and the judge latched the task. The paper's "
+        "error handler adapted the key insertion pose in 7 of its 10 runs.",
+    ]
+    return out
+
+
+def _agreement(a: dict[str, Any], n: int) -> list[str]:
+    out = [
+        "",
+        "## What the skills believed against what the judge saw",
+        "",
+        "| task (judge event) | skills' subtree | both done | skills only | judge only "
+        "| neither | agree [%] |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for event, c in a["events"].items():
+        out.append(
+            f"| {event} | `{c['subtree']}` | {c['both']} | {c['skills_only']} | "
+            f"{c['judge_only']} | {c['neither']} | {_num(c['agree_pct'])} |"
+        )
+    if (c := a["run"]) is not None:
+        out.append(
+            f"| whole run: tree SUCCESS vs complete trial | (root) | {c['both']} | "
+            f"{c['skills_only']} | {c['judge_only']} | {c['neither']} | {_num(c['agree_pct'])} |"
+        )
+    out += [
+        "",
+        "Skills only: every skill of the subtree reported SUCCESS but the judge did not latch "
+        "the task (a false belief). Judge only: the task was done although a skill of its "
+        "subtree failed or never ran. Tasks whose subtree the tree lacks are left out.",
+    ]
+    return out
+
+
+def _failures(f: dict[str, Any]) -> list[str]:
+    out = ["", "## Failures", ""]
+    if not f["runs"]:
+        return [*out, "None."]
+    out += ["| skill | runs |", "|---|---|"]
+    out += [f"| {skill} | {count} |" for skill, count in f["by_skill"].items()]
+    out += ["", "| seed | skill | reason | judge points |", "|---|---|---|---|"]
+    for r in f["runs"]:
+        reason = r["reason"].replace("|", "\\|").replace("\n", " ")
+        if len(reason) > 160:
+            reason = reason[:157] + "..."
+        out.append(f"| {r['seed']} | {r['skill'] or DASH} | {reason} | {r['points']} |")
+    return out
