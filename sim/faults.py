@@ -170,14 +170,14 @@ class Faults:
 
     def as_dict(self) -> dict[str, Any]:
         """The drawn values that differ from nominal (JSON-ready)."""
-        out: dict[str, Any] = {}
+        nominal, out = Faults(), {}
         for f in dataclasses.fields(self):
             v = getattr(self, f.name)
-            if v is None or v == f.default or (f.name == "objects" and not v):
+            if v == getattr(nominal, f.name):
                 continue
-            out[f.name] = {k: list(t) for k, t in v.items()} if f.name == "objects" else v
-            if isinstance(v, tuple):
-                out[f.name] = list(v)
+            if f.name == "objects":
+                v = {name: list(t) for name, t in v.items()}
+            out[f.name] = list(v) if isinstance(v, tuple) else v
         return out
 
     # -- applying them -----------------------------------------------------------------------
@@ -187,7 +187,7 @@ class Faults:
         depth = _replace(noise.depth, subpixel=self.depth_subpixel_px, dropout=self.depth_dropout)
         color = _replace(noise.color, gain=self.color_gain, sigma=self.color_sigma)
         camera = base.camera
-        if depth is not noise.depth or color is not noise.color:
+        if depth is not noise.depth or color is not noise.color:  # noise on, if it was off
             noise = dataclasses.replace(noise, enabled=True, depth=depth, color=color)
             camera = dataclasses.replace(camera, noise=noise)
         robot = base.robot

@@ -98,7 +98,7 @@ def render(s: dict[str, Any], figures: dict[str, str]) -> str:
     lines += ["", "Mean ± sample standard deviation against the simulator's true board pose.",
               "", _figure(figures, "pose_error", "board pose error")]  # fmt: skip
     lines += _retries(s["retry_adapt"])
-    lines += _agreement(s["agreement"], n)
+    lines += _agreement(s["agreement"])
     lines += _failures(s["failures"])
     if s.get("recordings"):
         lines += ["", "## Recordings of the failed runs", ""]
@@ -138,7 +138,7 @@ def _retries(rows: list[dict[str, Any]]) -> list[str]:
     return out
 
 
-def _agreement(a: dict[str, Any], n: int) -> list[str]:
+def _agreement(a: dict[str, Any]) -> list[str]:
     out = [
         "",
         "## What the skills believed against what the judge saw",

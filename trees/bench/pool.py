@@ -11,6 +11,7 @@ kills its worker again is recorded as a failure.
 from __future__ import annotations
 
 import multiprocessing
+import os
 import sys
 import time
 import traceback
@@ -136,10 +137,8 @@ class Progress:
 def default_workers() -> int:
     """The cores this process may use."""
     try:
-        import os
-
         return len(os.sched_getaffinity(0))
-    except (AttributeError, OSError):
+    except (AttributeError, OSError):  # not on Linux
         return multiprocessing.cpu_count()
 
 

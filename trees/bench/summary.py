@@ -68,11 +68,18 @@ def _event_of(node: str) -> str | None:
 
 
 def _believed(report: Report, prefix: str) -> bool | None:
-    """Did the skills of the subtree believe they succeeded? None: no such subtree."""
+    """Did the subtree's skills believe it succeeded? None: the tree has no such subtree.
+
+    Believed: its skills ran, none is left running, and the last one to end succeeded (a
+    sequence ends with its last child; a fallback that recovered ends with a success).
+    """
     records = [s for s in report["skills"] if s["name"].startswith(prefix)]
     if not records:
         return None
-    return all(s["status"] == "SUCCESS" for s in records)
+    started = [s for s in records if s["t_start"] is not None]
+    if not started or any(s["t_end"] is None for s in started):
+        return False
+    return max(started, key=lambda s: s["t_end"])["status"] == "SUCCESS"
 
 
 def table_ii(reports: Sequence[Report]) -> dict[str, Any]:
