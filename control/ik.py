@@ -9,6 +9,7 @@ that no seed reaches fails with a reason that says how far off the best attempt 
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -77,8 +78,11 @@ def solve_ik(
     q_current: Vec,
     params: IkParams,
     rng: np.random.Generator | None = None,
+    accept: Callable[[Vec], bool] | None = None,
 ) -> IkSolution:
     """Joint positions that put the ``ee`` frame at ``base_T_goal``, nearest ``q_current``.
+
+    ``accept`` can refuse solutions (one in collision, say): more seeds are then tried.
 
     Raises:
         IkError: the goal is not finite, or no seed converged (with the best residual).
@@ -94,6 +98,7 @@ def solve_ik(
     found: list[IkSolution] = []
     best: IkSolution | None = None
     tried = 0
+    refused = 0
     while tried < params.seeds or (not found and tried < params.seeds + params.extra_seeds):
         seed = seeds[tried] if tried < len(seeds) else rng.uniform(lo, hi)
         tried += 1
@@ -101,12 +106,16 @@ def solve_ik(
         if sol.position_error < params.position_tolerance and (
             sol.rotation_error < params.rotation_tolerance
         ):
-            found.append(sol)
+            if accept is None or accept(sol.q):
+                found.append(sol)
+            else:
+                refused += 1
         elif best is None or sol.position_error < best.position_error:
             best = sol
     if found:
         return min(found, key=lambda s: float(np.linalg.norm(s.q - q_current)))
-    assert best is not None
+    if best is None:
+        raise IkError(f"every configuration that reaches the goal was refused ({refused} tried)")
     reach = float(np.linalg.norm(base_T_goal[:3, 3] - np.array([0.0, 0.0, 0.333])))
     hint = f"; the goal is {reach:.3f} m from the shoulder (reach about {PANDA_REACH} m)"
     raise IkError(

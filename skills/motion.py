@@ -151,14 +151,26 @@ class MoveToTaskPose(_JointMotion):
             R_now = model.fk(model.home_q)[:3, :3]
         for pose in candidates:
             rng = np.random.default_rng(round(state.t * 1000))
+            accept = None
+            if p.planned:
+                checker = self.ctx.planner(board).checker
+
+                def accept(q, checker=checker, w=state.gripper_width):
+                    return not checker.in_collision(q, w)
+
             try:
-                q = solve_ik(model, pose, q_ref, self.ctx.motion.ik, rng=rng).q
+                q = solve_ik(model, pose, q_ref, self.ctx.motion.ik, rng=rng, accept=accept).q
             except IkError as exc:
                 reasons.append(str(exc))
                 continue
             if not model.q_lower[6] + 0.05 <= q[6] + room <= model.q_upper[6] - 0.05:
                 reasons.append(f"joint 7 at {q[6]:.2f} rad leaves no {p.wrist_room_deg:g} deg")
                 continue
+            if p.planned:
+                pair = self.ctx.planner(board).checker.colliding_pair(q, state.gripper_width)
+                if pair is not None:
+                    reasons.append(f"the goal configuration collides: {pair[0]} with {pair[1]}")
+                    continue
             # the candidate turned least from the hand's present orientation: a part held in
             # the fingers keeps its offset in the same direction from attempt to attempt
             turn = rotation_angle(R_now.T @ pose[:3, :3])

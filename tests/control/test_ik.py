@@ -48,3 +48,21 @@ def test_an_unreachable_pose_fails_with_a_reason(model) -> None:
     goal[0, 3] = np.nan
     with pytest.raises(IkError, match="finite"):
         solve_ik(model, goal, model.home_q, params)
+
+
+def test_refused_solutions_make_ik_look_further(model) -> None:
+    params = load_motion_config().ik
+    q_now = model.home_q.copy()
+    goal = model.fk(q_now)
+    first = solve_ik(model, goal, q_now, params)
+    other = solve_ik(
+        model,
+        goal,
+        q_now,
+        params,
+        accept=lambda q: np.linalg.norm(q - first.q) > 0.05,
+    )
+    assert np.linalg.norm(other.q - first.q) > 0.05
+    assert np.linalg.norm(model.fk(other.q)[:3, 3] - goal[:3, 3]) < 1e-4
+    with pytest.raises(IkError, match="refused"):
+        solve_ik(model, goal, q_now, params, accept=lambda q: False)
