@@ -114,8 +114,11 @@ def solve_ik(
             best = sol
     if found:
         return min(found, key=lambda s: float(np.linalg.norm(s.q - q_current)))
-    if best is None:
-        raise IkError(f"every configuration that reaches the goal was refused ({refused} tried)")
+    if refused or best is None:
+        raise IkError(
+            f"the {refused} configurations found that reach the goal were all refused "
+            "(in collision, say)"
+        )
     reach = float(np.linalg.norm(base_T_goal[:3, 3] - np.array([0.0, 0.0, 0.333])))
     hint = f"; the goal is {reach:.3f} m from the shoulder (reach about {PANDA_REACH} m)"
     raise IkError(
