@@ -19,13 +19,6 @@ EXIT_TASK_FAILED = 1
 EXIT_BAD_INPUT = 2
 
 
-class NotImplementedYet(InputError):
-    """A subcommand of the contract that has not been built yet."""
-
-    def __init__(self, command: str) -> None:
-        super().__init__(f"'rgc {command}' is not implemented yet")
-
-
 class _Parser(argparse.ArgumentParser):
     """An ArgumentParser whose usage errors are one line on stderr and exit 2."""
 
@@ -34,15 +27,6 @@ class _Parser(argparse.ArgumentParser):
 
 
 Handler = Callable[[argparse.Namespace], int]
-
-
-def _not_implemented(args: argparse.Namespace) -> int:
-    raise NotImplementedYet(args.command)
-
-
-def _needs_tree(args: argparse.Namespace) -> int:
-    args.tree_path = resolve_tree(args.tree)
-    return _not_implemented(args)
 
 
 def _run(args: argparse.Namespace) -> int:

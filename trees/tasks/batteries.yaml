@@ -30,15 +30,17 @@ trees:
   cell:
     # the grip on a cell is symmetric; the nominal way keeps the hand's camera off the open
     # lid behind the cells, the half-turned one is taken only when the nominal is out of reach
-    params: {cell: battery_1, hole: storage_1}
+    # turns: further ways to turn the grip (deg about the tool), tried after the nominal one
+    params: {cell: battery_1, hole: storage_1, turns: []}
     root:
       sequence:
         name: ${cell} to ${hole}
         children:
-          - GripperMove: {name: open, params: {width: 0.03}}
+          # open just enough for the 14.5 mm cell: the pads stay clear of its neighbour
+          - GripperMove: {name: open, params: {width: 0.024}}
           - MoveToTaskPose:
               name: over cell
-              params: {task: "${cell}", height: 0.08, symmetric: true,
+              params: {task: "${cell}", height: 0.08, turns_deg: "${turns}", symmetric: true,
                        symmetric_policy: fallback}
           - MoveLinear: {name: down to cell, params: {axis: z, frame: board, distance: -0.08}}
           - Grasp: {name: grasp cell, params: {width: 0.0145, force: 30.0, eps: 0.002}}
@@ -71,7 +73,8 @@ trees:
           - subtree:
               tree: cell
               name: cell 2
-              params: {cell: battery_2, hole: storage_2}
+              # a diagonal grip before the half turn, whose camera would meet the open lid
+              params: {cell: battery_2, hole: storage_2, turns: [-40.0, 40.0]}
   batteries_alone:
     root:
       sequence:
