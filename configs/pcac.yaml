@@ -16,7 +16,9 @@ defaults:
   stiffness: {x: 1500.0, y: 1500.0, z: 1500.0, rx: 80.0, ry: 80.0, rz: 80.0}
   stiffness_i: {x: 0.0, y: 0.0, z: 0.0, rx: 0.0, ry: 0.0, rz: 0.0}
   damping_ratio: 1.0
-  free_damping: {x: 30.0, y: 30.0, z: 30.0, rx: 1.0, ry: 1.0, rz: 1.0}
+  # damping of the force-controlled axes: against a stiff stop (a button bottoming out) too
+  # little lets the force loop chatter on and off the contact
+  free_damping: {x: 100.0, y: 100.0, z: 100.0, rx: 1.0, ry: 1.0, rz: 1.0}
   force: {x: 0.0, y: 0.0, z: 0.0, rx: 0.0, ry: 0.0, rz: 0.0}
   force_kp: {x: 0.5, y: 0.5, z: 0.5, rx: 0.5, ry: 0.5, rz: 0.5}
   force_ki: {x: 8.0, y: 8.0, z: 8.0, rx: 8.0, ry: 8.0, rz: 8.0}
