@@ -204,10 +204,6 @@ class SimCamera:
         r.disable_depth_rendering()
         return rgb, depth
 
-    def render_true(self) -> tuple[NDArray[np.uint8], NDArray[np.float32]]:
-        """Noise-free RGB and depth (for tests and benchmarks, not for skills)."""
-        return self._render()
-
     def capture(self) -> RgbdFrame:
         rgb, depth = self._render()
         noise = self._cfg.noise

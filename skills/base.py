@@ -163,15 +163,6 @@ class Skill(PortsMixin, py_trees.behaviour.Behaviour):
     def output(self, port: str, value: Any) -> None:
         self._set_output(port, value)
 
-    @classmethod
-    def describe_params(cls) -> list[tuple[str, str, Any]]:
-        """(name, type, default) of each parameter, for validation messages and docs."""
-        out = []
-        for f in dataclasses.fields(cls.Params):
-            default = f.default if f.default is not dataclasses.MISSING else "(required)"
-            out.append((f.name, str(f.type), default))
-        return out
-
 
 def coerce_strings(cls: type, values: dict[str, Any]) -> dict[str, Any]:
     """Parameters given as text (XML attributes: "0.5", "true", "0.04;0;0.02") as YAML values,
