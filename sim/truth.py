@@ -12,6 +12,8 @@ import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
+from control.transforms import make_T
+
 if TYPE_CHECKING:
     from sim.taskboard import BoardSwitches
     from sim.world import World
@@ -37,18 +39,12 @@ class Truth:
     def body_pose(self, name: str) -> NDArray[np.float64]:
         """``base_T_body`` of a MuJoCo body by name."""
         d, b = self._w.data, self._w.model.body(name).id
-        T = np.eye(4)
-        T[:3, :3] = d.xmat[b].reshape(3, 3)
-        T[:3, 3] = d.xpos[b]
-        return T
+        return make_T(d.xmat[b].reshape(3, 3), d.xpos[b])
 
     def site_pose(self, name: str) -> NDArray[np.float64]:
         """``base_T_site`` of a MuJoCo site by name (the task frames of the board)."""
         d, s = self._w.data, self._w.model.site(name).id
-        T = np.eye(4)
-        T[:3, :3] = d.site_xmat[s].reshape(3, 3)
-        T[:3, 3] = d.site_xpos[s]
-        return T
+        return make_T(d.site_xmat[s].reshape(3, 3), d.site_xpos[s])
 
     def switches(self) -> BoardSwitches:
         return self._w.sensors.read(self._w.data)

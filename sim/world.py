@@ -18,6 +18,7 @@ from numpy.typing import NDArray
 
 from configs.errors import InputError, RgcError
 from control.interfaces import Controller, RobotState
+from control.transforms import make_T
 from sim.camera import SimCamera
 from sim.gripper import GripperMemory, SimGripper
 from sim.judge import Judge, JudgeMemory
@@ -214,10 +215,7 @@ class World:
 
     def ee_pose(self) -> NDArray[np.float64]:
         """``base_T_ee``: the hand TCP pose from the joint angles (the robot's own FK)."""
-        T = np.eye(4)
-        T[:3, :3] = self.data.xmat[self._ee_body].reshape(3, 3)
-        T[:3, 3] = self.data.xpos[self._ee_body]
-        return T
+        return make_T(self.data.xmat[self._ee_body].reshape(3, 3), self.data.xpos[self._ee_body])
 
     # -- reset, snapshot, restore ------------------------------------------------------------
     def snapshot(self) -> WorldSnapshot:
