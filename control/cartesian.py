@@ -55,6 +55,7 @@ class CartesianLineController:
         self.t = 0.0
         self.duration = 0.0
         self.error = np.zeros(6)
+        self._eps6 = 1e-6 * np.eye(6)
 
     @property
     def done(self) -> bool:
@@ -105,7 +106,7 @@ class CartesianLineController:
         self.error = e
         J = dyn.J
         F = self.K * e + self.D * (v_ref - J @ state.dq)
-        X = solve(J @ J.T + 1e-6 * np.eye(6), J)
+        X = solve(J @ J.T + self._eps6, J)
         tau_null = 10.0 * (self.posture - state.q) - 2.0 * state.dq
         tau_user = dyn.eta + J.T @ (F - X @ tau_null) + tau_null
         return self.limiter(tau_user, dyn.g)

@@ -365,12 +365,6 @@ def check_blackboard(root: NodeSpec) -> None:
                 if not info.required and key not in written:
                     key = f"_private/{spec.name}/{port}"
                 spec.ports[port] = key
-    for spec in root.iterate():
-        cls = _node_class(spec)
-        if cls is None:
-            continue
-        for port, info in cls.INPUT_PORTS.items():
-            key = spec.ports[port]
             if info.required and not info.has_default and key not in written:
                 raise spec.mark.error(
                     f"{spec.skill or spec.kind} reads blackboard key '{key}' (port '{port}') "
