@@ -9,7 +9,9 @@ from typing import TYPE_CHECKING, Any, TextIO
 
 import py_trees
 
-from rgc.report import ComputeCall, ComputeReport
+import numpy as np
+
+from rgc.report import BoardUpdate, ComputeCall, ComputeReport
 from skills.context import SkillContext
 from skills.hooks import RunObserver
 
@@ -55,14 +57,26 @@ class ComputeLog(RunObserver):
 
 
 class BoardBelief(RunObserver):
-    """The run's estimate of the board: the last ``board_pose`` a skill wrote to its declared
-    output port of that name (LocateBoard's)."""
+    """The run's estimates of the board: every ``board_pose`` a skill wrote to its declared
+    output port of that name (LocateBoard's, then each refinement), with who and when."""
 
     PORT = "board_pose"
 
-    def __init__(self) -> None:
-        self.base_T_board: Any = None
+    def __init__(self, clock: Any = None) -> None:
+        self.updates: list[BoardUpdate] = []
+        self._clock = clock
+
+    @property
+    def base_T_board(self) -> Any:
+        """The last estimate (None: none yet)."""
+        return self.updates[-1].pose if self.updates else None
+
+    @property
+    def vision(self) -> Any:
+        """The first estimate: the camera's alone."""
+        return self.updates[0].pose if self.updates else None
 
     def on_output(self, who: str, port: str, value: Any) -> None:
         if port == self.PORT:
-            self.base_T_board = value
+            t = self._clock() if self._clock is not None else float("nan")
+            self.updates.append(BoardUpdate(who, t, np.asarray(value, dtype=float).copy()))

@@ -31,34 +31,70 @@ class Failure:
 
 @dataclass(frozen=True)
 class BoardReport:
-    """The board's true pose (simulation only) against the run's estimate, ``base_T_board``."""
+    """The board's true pose (simulation only) against the run's estimate, ``base_T_board``:
+    the last one (after every refinement), the camera's alone (the first), and each update
+    in between (``updates``: who wrote it, when, the pose)."""
 
     true_pose: NDArray[np.float64] | None = None
     estimated_pose: NDArray[np.float64] | None = None
+    vision_pose: NDArray[np.float64] | None = None
+    updates: tuple[BoardUpdate, ...] = ()
+
+    def _error(self, T: NDArray[np.float64] | None) -> tuple[float | None, float | None]:
+        if self.true_pose is None or T is None:
+            return None, None
+        R = T[:3, :3].T @ self.true_pose[:3, :3]
+        return (
+            float(np.linalg.norm(T[:3, 3] - self.true_pose[:3, 3]) * 1e3),
+            float(np.degrees(rotation_angle(R))),
+        )
 
     @property
     def trans_error_mm(self) -> float | None:
-        if self.true_pose is None or self.estimated_pose is None:
-            return None
-        return float(np.linalg.norm(self.estimated_pose[:3, 3] - self.true_pose[:3, 3]) * 1e3)
+        return self._error(self.estimated_pose)[0]
 
     @property
     def rot_error_deg(self) -> float | None:
-        if self.true_pose is None or self.estimated_pose is None:
-            return None
-        R = self.estimated_pose[:3, :3].T @ self.true_pose[:3, :3]
-        return float(np.degrees(rotation_angle(R)))
+        return self._error(self.estimated_pose)[1]
+
+    @property
+    def vision_trans_error_mm(self) -> float | None:
+        return self._error(self.vision_pose)[0]
+
+    @property
+    def vision_rot_error_deg(self) -> float | None:
+        return self._error(self.vision_pose)[1]
 
     def to_json(self) -> dict[str, Any]:
         def pose(T: NDArray[np.float64] | None) -> dict[str, Any] | None:
             return None if T is None else pose_json(T)
+
+        def update(u: BoardUpdate) -> dict[str, Any]:
+            trans, rot = self._error(u.pose)
+            return {"who": u.who, "t": u.t, "pose": pose(u.pose), "trans_error_mm": trans,
+                    "rot_error_deg": rot}  # fmt: skip
 
         return {
             "true_pose": pose(self.true_pose),
             "estimated_pose": pose(self.estimated_pose),
             "trans_error_mm": self.trans_error_mm,
             "rot_error_deg": self.rot_error_deg,
+            "vision": {
+                "pose": pose(self.vision_pose),
+                "trans_error_mm": self.vision_trans_error_mm,
+                "rot_error_deg": self.vision_rot_error_deg,
+            },
+            "updates": [update(u) for u in self.updates],
         }
+
+
+@dataclass(frozen=True)
+class BoardUpdate:
+    """One estimate of the board a skill wrote (``board_pose``): who, at the robot's time t."""
+
+    who: str
+    t: float
+    pose: NDArray[np.float64]
 
 
 @dataclass(frozen=True)

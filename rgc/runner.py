@@ -76,7 +76,7 @@ def run_tree(tree_path: str | Path, options: RunOptions) -> RunReport:
 def _run(
     cell: Cell, tree_path: Path, spec: TreeFile, options: RunOptions, wall0: float
 ) -> RunReport:
-    belief, compute = BoardBelief(), ComputeLog()
+    belief, compute = BoardBelief(clock=lambda: cell.time), ComputeLog()
     hooks = RunHooks([] if options.quiet else [EventLog(options.out)])
     hooks.add(belief)
     hooks.add(compute)
@@ -130,6 +130,8 @@ def _run(
         board=BoardReport(
             true_pose=cell.true_board_pose(),
             estimated_pose=None if estimate is None else np.asarray(estimate, dtype=float),
+            vision_pose=belief.vision,
+            updates=tuple(belief.updates),
         ),
         judge=cell.judge().with_compute(spent),
         skills=[dataclasses.replace(r) for r in ctx.records.values()],

@@ -347,10 +347,13 @@ class _Parser:
                     f"port '{port}' must name a blackboard key as \"{{key}}\", got {key!r}"
                 )
             out[port] = self.key(m.group(1))
+        keys = getattr(cls, "PORT_KEYS", {})
         for port in known:
-            # unwired: the key of the port's own name (check_blackboard then keeps an optional
-            # input private unless some node of the tree writes that key)
-            out.setdefault(port, DEFAULT + self.key(port))
+            # unwired: the key of the port's own name, or the one the class names for it (a
+            # node that reads and updates a key has an input and an output port on that key);
+            # check_blackboard then keeps an optional input private unless some node of the
+            # tree writes that key
+            out.setdefault(port, DEFAULT + self.key(keys.get(port, port)))
         return out
 
 

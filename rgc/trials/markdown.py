@@ -103,8 +103,11 @@ def render(s: dict[str, Any], figures: dict[str, str]) -> str:
         "",
         "| | translational error [mm] | rotational error [deg] | runs |",
         "|---|---|---|---|",
-        f"| **this bench** | {_pm(t1['trans_mm'], 2)} | {_pm(t1['rot_deg'], 3)} "
-        f"| {t1['n']}/{n} localised |",
+        f"| **this bench: vision only** | {_pm(t1['vision']['trans_mm'], 2)} "
+        f"| {_pm(t1['vision']['rot_deg'], 3)} | {t1['n']}/{n} localised |",
+        f"| **this bench: refined by touch** (the run's last estimate) "
+        f"| {_pm(t1['trans_mm'], 2)} | {_pm(t1['rot_deg'], 3)} "
+        f"| {t1['refined_runs']}/{n} refined |",
     ]
     for who, (tm, ts, rm, rs) in PAPER_TABLE_I.items():
         lines.append(f"| paper: {who} | {tm:g} ± {ts:g} | {rm:g} ± {rs:g} | 8 |")

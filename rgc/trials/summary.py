@@ -115,12 +115,19 @@ def table_ii(reports: Sequence[Report]) -> dict[str, Any]:
 
 
 def table_i(reports: Sequence[Report]) -> dict[str, Any]:
-    """Board pose error (mean, sample std, median, max) over the runs that localised it."""
+    """Board pose error (mean, sample std, median, max) over the runs that localised it: the
+    run's last estimate (refined by touch and by the tasks' successes) and, as ``vision``,
+    the camera's alone."""
     located = [r for r in reports if r.board.trans_error_mm is not None]
     return {
         "n": len(located),
         "trans_mm": _stats([r.board.trans_error_mm for r in located]),
         "rot_deg": _stats([r.board.rot_error_deg for r in located]),
+        "vision": {
+            "trans_mm": _stats([r.board.vision_trans_error_mm for r in located]),
+            "rot_deg": _stats([r.board.vision_rot_error_deg for r in located]),
+        },
+        "refined_runs": sum(len(r.board.updates) > 1 for r in located),
         "points": [
             {
                 "seed": r.seed,

@@ -1,7 +1,7 @@
 # The batteries: unlatch and open the lid, take each AA cell out of the cradle and insert it
 # in a storage hole (Algorithm 1 around a PCAC insertion), let go.
 # Runnable alone: `rgc run trees/tasks/batteries.yaml` locates the board and starts the trial.
-include: [buttons.yaml]
+include: [buttons.yaml, localize.yaml]
 main: batteries_alone
 trees:
   open_lid:
@@ -38,6 +38,35 @@ trees:
       sequence:
         name: ${cell} to ${hole}
         children:
+          # a failed pick backs off, finds the board again by touch and picks once more
+          - selector:
+              name: pick ${cell}
+              children:
+                - subtree: {tree: pick_cell, name: pick, params: {cell: "${cell}", turns: "${turns}"}}
+                - sequence:
+                    name: pick again
+                    children:
+                      - subtree: {tree: relocalize}
+                      - subtree: {tree: pick_cell, name: pick, params: {cell: "${cell}", turns: "${turns}"}}
+          - selector:
+              name: insert ${cell}
+              children:
+                - subtree: {tree: insert_cell, name: insert, params: {hole: "${hole}"}}
+                - sequence:
+                    name: insert again
+                    children:
+                      - subtree: {tree: back_off}
+                      - subtree: {tree: insert_cell, name: insert, params: {hole: "${hole}"}}
+          # the fingers centre the cell along their closing axis (the task's y)
+          - ObserveFeature: {name: hole seen, params: {task: "${hole}", axes: [y], sigma: 0.0005}}
+          - GripperMove: {name: release, params: {width: 0.03}}
+          - MoveLinear: {name: retreat, params: {axis: z, frame: board, distance: 0.06}}
+  pick_cell:
+    params: {cell: battery_1, turns: []}
+    root:
+      sequence:
+        name: pick ${cell}
+        children:
           # open just enough for the 14.5 mm cell: the pads stay clear of its neighbour
           - GripperMove: {name: open, params: {width: 0.024}}
           - MoveToTaskPose:
@@ -48,23 +77,24 @@ trees:
           - Grasp: {name: grasp cell, params: {width: 0.0145, force: 30.0, eps: 0.002}}
           - PullOut: {name: pull cell, params: {distance: 0.03, force: 10.0}}
           - MoveLinear: {name: lift cell, params: {axis: z, frame: board, distance: 0.03}}
-          - retry_adapt:
-              name: insert cell (Algorithm 1)
-              # the fingers centre a cell along their closing axis only: search the plane
-              ports: {offset: "{cell_offset}"}
-              params: {n_max: 8, delta: 0.0004, pattern: spiral}
-              child:
-                sequence:
-                  name: attempt
-                  children:
-                    - MoveToTaskPose:
-                        name: pre-insertion
-                        ports: {offset: "{cell_offset}"}
-                        params: {task: "${hole}", height: 0.032, symmetric: true,
-                                 planned: false}
-                    - Insert: {name: insert, params: {pcac: insert_battery, z_lim: 0.026, t_lim: 3.0}}
-          - GripperMove: {name: release, params: {width: 0.03}}
-          - MoveLinear: {name: retreat, params: {axis: z, frame: board, distance: 0.06}}
+  insert_cell:
+    params: {hole: storage_1}
+    root:
+      retry_adapt:
+        name: insert cell (Algorithm 1)
+        # the fingers centre a cell along their closing axis only: search the plane
+        ports: {offset: "{cell_offset}"}
+        params: {n_max: 8, delta: 0.0004, pattern: spiral}
+        child:
+          sequence:
+            name: attempt
+            children:
+              - MoveToTaskPose:
+                  name: pre-insertion
+                  ports: {offset: "{cell_offset}"}
+                  params: {task: "${hole}", height: 0.032, symmetric: true,
+                           planned: false}
+              - Insert: {name: insert, params: {pcac: insert_battery, z_lim: 0.026, t_lim: 3.0}}
   batteries:
     root:
       sequence:
@@ -81,6 +111,6 @@ trees:
     root:
       sequence:
         children:
-          - LocateBoard: {}
+          - subtree: {tree: localize}
           - subtree: {tree: press_button, params: {button: button_blue}}
           - subtree: {tree: batteries}

@@ -4,7 +4,7 @@
 # (blue button) first, so the judge latches the key switch.
 # Parameters: key, lock: the task poses of the key in its holder and of the keyhole;
 # angle_deg: the turn about the hand's z once inserted (+90 deg about the board normal).
-include: [buttons.yaml]
+include: [buttons.yaml, localize.yaml]
 main: key_alone
 trees:
   key:
@@ -12,6 +12,38 @@ trees:
     root:
       sequence:
         name: key
+        children:
+          # a failed pick backs off, finds the board again by touch and picks once more
+          - selector:
+              name: pick key
+              children:
+                - subtree: {tree: pick_key, name: pick, params: {key: "${key}"}}
+                - sequence:
+                    name: pick again
+                    children:
+                      - subtree: {tree: relocalize}
+                      - subtree: {tree: pick_key, name: pick, params: {key: "${key}"}}
+          - selector:
+              name: insert key
+              children:
+                - subtree: {tree: insert_key, name: insert, params: {lock: "${lock}"}}
+                - sequence:
+                    name: insert again
+                    children:
+                      - subtree: {tree: back_off}
+                      - subtree: {tree: insert_key, name: insert, params: {lock: "${lock}"}}
+          # the fingers centre the bow along their closing axis (the task's y): in the keyway,
+          # the hand's y is the keyhole's, within the keyway's clearance
+          - ObserveFeature: {name: keyhole seen, params: {task: "${lock}", axes: [y], sigma: 0.0004}}
+          # +90 deg about the board normal = -90 deg about the hand z, which points down
+          - Turn: {name: turn key, params: {angle_deg: "${angle_deg}"}}
+          - GripperMove: {name: release key, params: {width: 0.03}}
+          - MoveLinear: {name: retreat, params: {axis: z, frame: board, distance: 0.06}}
+  pick_key:
+    params: {key: key}
+    root:
+      sequence:
+        name: pick key
         children:
           - GripperMove: {name: open, params: {width: 0.03}}
           # the grip is symmetric; keep room on the wrist for the 90 deg turn to come
@@ -22,28 +54,27 @@ trees:
           - MoveLinear: {name: down to key, params: {axis: z, frame: board, distance: -0.06}}
           - Grasp: {name: grasp key, params: {width: 0.003, force: 60.0, eps: 0.0025}}
           - MoveLinear: {name: lift key, params: {axis: z, frame: board, distance: 0.06}}
-          - retry_adapt:
-              name: insert key (Algorithm 1)
-              ports: {offset: "{key_offset}"}
-              params: {n_max: 5, delta: 0.0005, axis: x, pattern: alternating}
-              child:
-                sequence:
-                  name: attempt
-                  children:
-                    - MoveToTaskPose:
-                        name: pre-insertion
-                        ports: {offset: "{key_offset}"}
-                        params: {task: "${lock}", height: 0.024, planned: false,
-                                 symmetric: true, wrist_room_deg: -100.0}
-                    - Insert: {name: insert, params: {pcac: insert_key, z_lim: 0.0238, t_lim: 6.0}}
-          # +90 deg about the board normal = -90 deg about the hand z, which points down
-          - Turn: {name: turn key, params: {angle_deg: "${angle_deg}"}}
-          - GripperMove: {name: release key, params: {width: 0.03}}
-          - MoveLinear: {name: retreat, params: {axis: z, frame: board, distance: 0.06}}
+  insert_key:
+    params: {lock: keyhole}
+    root:
+      retry_adapt:
+        name: insert key (Algorithm 1)
+        ports: {offset: "{key_offset}"}
+        params: {n_max: 5, delta: 0.0005, axis: x, pattern: alternating}
+        child:
+          sequence:
+            name: attempt
+            children:
+              - MoveToTaskPose:
+                  name: pre-insertion
+                  ports: {offset: "{key_offset}"}
+                  params: {task: "${lock}", height: 0.024, planned: false,
+                           symmetric: true, wrist_room_deg: -100.0}
+              - Insert: {name: insert, params: {pcac: insert_key, z_lim: 0.0238, t_lim: 6.0}}
   key_alone:
     root:
       sequence:
         children:
-          - LocateBoard: {}
+          - subtree: {tree: localize}
           - subtree: {tree: press_button, params: {button: button_blue}}
           - subtree: {tree: key}

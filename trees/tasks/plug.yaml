@@ -3,7 +3,7 @@
 # Runnable alone: `rgc run trees/tasks/plug.yaml` locates the board and starts the trial.
 # Parameters: from, to: the task poses (configs/task_poses.yaml) of the port the plug is taken
 # from and of the port it goes to; {from: plug_target, to: plug_start} moves it back.
-include: [buttons.yaml]
+include: [buttons.yaml, localize.yaml]
 main: plug_alone
 trees:
   plug:
@@ -11,6 +11,36 @@ trees:
     root:
       sequence:
         name: plug
+        children:
+          # a failed pick backs off, finds the board again by touch and picks once more
+          - selector:
+              name: pick plug
+              children:
+                - subtree: {tree: pick_plug, name: pick, params: {from: "${from}"}}
+                - sequence:
+                    name: pick again
+                    children:
+                      - subtree: {tree: relocalize}
+                      - subtree: {tree: pick_plug, name: pick, params: {from: "${from}"}}
+          - selector:
+              name: insert plug
+              children:
+                - subtree: {tree: insert_plug, name: insert, params: {to: "${to}"}}
+                - sequence:
+                    name: insert again
+                    children:
+                      - subtree: {tree: back_off}
+                      - subtree: {tree: insert_plug, name: insert, params: {to: "${to}"}}
+          # the fingers centre the boot along their closing axis (the task's y): seated, the
+          # hand's y is the port's
+          - ObserveFeature: {name: port seen, params: {task: "${to}", axes: [y], sigma: 0.0005}}
+          - GripperMove: {name: release plug, params: {width: 0.03}}
+          - MoveLinear: {name: retreat, params: {axis: z, frame: board, distance: 0.06}}
+  pick_plug:
+    params: {from: plug_start}
+    root:
+      sequence:
+        name: pick plug
         children:
           - GripperMove: {name: open, params: {width: 0.03}}
           - MoveToTaskPose:
@@ -20,28 +50,29 @@ trees:
           - Grasp: {name: grasp plug, params: {width: 0.012, force: 60.0, eps: 0.002}}
           - PullOut: {name: pull plug, params: {distance: 0.02}}
           - MoveLinear: {name: lift plug, params: {axis: z, frame: board, distance: 0.04}}
-          - retry_adapt:
-              name: insert plug (Algorithm 1)
-              ports: {offset: "{plug_offset}"}
-              params: {n_max: 8, delta: 0.0005, pattern: spiral}
-              child:
-                sequence:
-                  name: attempt
-                  children:
-                    - MoveToTaskPose:
-                        name: pre-insertion
-                        ports: {offset: "{plug_offset}"}
-                        params: {task: "${to}", height: 0.019, planned: false,
-                                 symmetric: true}
-                    - Insert:
-                        name: insert
-                        params: {pcac: insert_plug, z_lim: 0.0165, t_lim: 3.0}
-          - GripperMove: {name: release plug, params: {width: 0.03}}
-          - MoveLinear: {name: retreat, params: {axis: z, frame: board, distance: 0.06}}
+  insert_plug:
+    params: {to: plug_target}
+    root:
+      retry_adapt:
+        name: insert plug (Algorithm 1)
+        ports: {offset: "{plug_offset}"}
+        params: {n_max: 8, delta: 0.0005, pattern: spiral}
+        child:
+          sequence:
+            name: attempt
+            children:
+              - MoveToTaskPose:
+                  name: pre-insertion
+                  ports: {offset: "{plug_offset}"}
+                  params: {task: "${to}", height: 0.019, planned: false,
+                           symmetric: true}
+              - Insert:
+                  name: insert
+                  params: {pcac: insert_plug, z_lim: 0.0165, t_lim: 3.0}
   plug_alone:
     root:
       sequence:
         children:
-          - LocateBoard: {}
+          - subtree: {tree: localize}
           - subtree: {tree: press_button, params: {button: button_blue}}
           - subtree: {tree: plug}
