@@ -20,11 +20,26 @@ Line by line (paper numbering), in a task frame ``base_R_task`` fixed at start:
     amplitude instead of a lagging, smaller one;
 13. tau = g + eta + J^T (f_PID + f_Imp), plus a nullspace posture term, then Franka's torque
     and torque-rate limits.
+
+Two more departures, both off unless asked for, for a search inside an insertion (a spiral
+of the held part over the surface until it drops into the hole):
+
+- a **set-point path**: ``path(t)``, a task-frame offset of p_init (m), moves the translational
+  set point of line 5 on the stiffness-controlled axes (the force-controlled ones ignore it).
+  The damping of line 12 then acts on the velocity error to the moving reference (the path's
+  velocity, differenced over one cycle), as for the wiggle; no acceleration is fed forward (a
+  search's is a few cm/s^2: Lambda times it is well under a newton). ``follow`` starts a path
+  mid-run, ``hold_path`` freezes it (or re-centres it on the hand). Without a path the
+  controller's arithmetic is exactly the paper's above, bit for bit;
+- ``set_force`` changes one force-controlled axis's desired force while running (the same PID
+  and integral carry on: a lighter push while searching, the task's force once in).
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
+from dataclasses import dataclass
 
 import numpy as np
 import pinocchio as pin
@@ -39,6 +54,77 @@ from control.transforms import rpy_to_R
 
 Vec = NDArray[np.float64]
 Mat = NDArray[np.float64]
+#: a set-point path: time (s, since the path started) -> task-frame offset [x, y, z] of the
+#: translational set point (m)
+Path = Callable[[float], Vec]
+
+
+@dataclass(frozen=True)
+class ArchimedeanSpiral:
+    """A search path: the spiral r = pitch theta / (2 pi) in the task frame's x-y plane,
+    travelled from its centre at a constant ``speed`` along the curve out to ``radius``,
+    where it stays. A ``Path`` for ``Pcac.follow``.
+
+    Its arc length from the centre to angle theta is s = b/2 (theta sqrt(1 + theta^2) +
+    asinh(theta)) with b = pitch / (2 pi); s = speed t is inverted by Newton's method, from
+    above (s is convex), to 1e-9 rad.
+
+    Args:
+        pitch: the distance between turns, m (> 0).
+        speed: along the curve, m/s (> 0).
+        radius: the outer radius, m (>= 0).
+        phase: the angle of its first direction about the task z, rad.
+    """
+
+    pitch: float
+    speed: float
+    radius: float
+    phase: float = 0.0
+
+    def __post_init__(self) -> None:
+        if not (self.pitch > 0.0 and self.speed > 0.0 and self.radius >= 0.0):
+            raise ValueError(
+                f"a spiral needs pitch > 0, speed > 0 and radius >= 0 m, got {self.pitch}, "
+                f"{self.speed}, {self.radius}"
+            )
+
+    @property
+    def _b(self) -> float:
+        return self.pitch / (2.0 * math.pi)
+
+    def _arc(self, theta: float) -> float:
+        return 0.5 * self._b * (theta * math.sqrt(1.0 + theta * theta) + math.asinh(theta))
+
+    @property
+    def duration(self) -> float:
+        """The time it takes to reach ``radius``, s."""
+        return self._arc(self.radius / self._b) / self.speed
+
+    def angle(self, t: float) -> float:
+        """theta (rad from the phase) at time ``t`` (s); it stops at the outer radius."""
+        b = self._b
+        theta_end = self.radius / b
+        s = self.speed * t
+        if s <= 0.0:
+            return 0.0
+        if s >= self._arc(theta_end):
+            return theta_end
+        theta = min(math.sqrt(2.0 * s / b), theta_end)  # above the root: s(theta) > b theta^2/2
+        for _ in range(50):
+            step = (self._arc(theta) - s) / (b * math.sqrt(1.0 + theta * theta))
+            theta -= step
+            if abs(step) < 1e-9:
+                break
+        return theta
+
+    def radius_at(self, t: float) -> float:
+        """The spiral's radius at time ``t``, m."""
+        return self._b * self.angle(t)
+
+    def __call__(self, t: float) -> Vec:
+        theta = self.angle(t)
+        r = self._b * theta
+        return np.array((r * math.cos(theta + self.phase), r * math.sin(theta + self.phase), 0.0))
 
 
 class SecondOrderDerivative:
@@ -73,6 +159,8 @@ class Pcac:
         posture: joint posture for the nullspace term; default: q at start.
         previous_user_torque: gravity-free torque of the controller this one replaces (for the
             torque-rate limit), Nm.
+        path: a set-point path from the controller's start (see ``follow``); None: the set
+            point stays at the hand's start position, as in the paper.
         dt: control period, s.
     """
 
@@ -84,6 +172,7 @@ class Pcac:
         base_R_task: Mat | None = None,
         posture: Vec | None = None,
         previous_user_torque: Vec | None = None,
+        path: Path | None = None,
         dt: float = 0.001,
     ) -> None:
         self.model = model
@@ -115,11 +204,21 @@ class Pcac:
         self._wiggle_a = math.radians(p.wiggle.amplitude_deg)
         self._wiggle_phase = math.radians(p.wiggle.phase_deg)
         self.started = False
+        # the set-point path: none (the paper's fixed set point: _offset None), followed
+        # (_path set) or held (_path None, _offset fixed)
+        self._stiff3 = self._stiff_axes[:3].astype(float)
+        self._path: Path | None = None
+        self._offset: Vec | None = None
+        self._path_base = np.zeros(3)
+        self._path_t0 = 0.0
+        self._path_fresh = False
         # telemetry for skills and logging (task frame)
         self.t = 0.0
         self.applied_wrench = np.zeros(6)
         self.pose_error = np.zeros(6)
         self.commanded_wrench = np.zeros(6)
+        if path is not None:
+            self.follow(path)
 
     # -- start-up --------------------------------------------------------------------------
     def _start(self, state: RobotState, dyn) -> None:
@@ -161,6 +260,58 @@ class Pcac:
         twist = local @ self._task_R_init.T  # rows: omega, alpha in the task frame
         return self.R_init @ Rxy, twist[0], twist[1]
 
+    # -- the set-point path and the force, while running ----------------------------------
+    @property
+    def path_offset(self) -> Vec:
+        """The set point's task-frame offset from the hand's start position now, m (zero on
+        the force-controlled axes; all zero without a path)."""
+        return np.zeros(3) if self._offset is None else self._offset.copy()
+
+    @property
+    def following(self) -> bool:
+        """A set-point path is being followed (not held, not none)."""
+        return self._path is not None
+
+    def follow(self, path: Path) -> None:
+        """From the next cycle the set point moves by ``path(t)`` (task frame, m; t in s from
+        now) from where it is now: ``path(0)`` should be zero so that it starts smoothly."""
+        self._path = None  # the 1 kHz loop may run in its own thread: publish the path last
+        self._path_base = self.path_offset
+        self._path_t0 = self.t
+        self._path_fresh = self._offset is None
+        if self._offset is None:
+            self._offset = np.zeros(3)
+        self._path = path
+
+    def hold_path(self, recentre: bool = False) -> None:
+        """Stop following the path: the set point stays where it is now, or with
+        ``recentre`` it moves to the hand's position now (so a part that dropped into a hole
+        beside the set point is no longer pulled against the hole's wall)."""
+        self._path = None
+        offset = self.path_offset
+        if recentre:
+            # pose_error = set point - hand (task frame): the hand's offset is offset - error
+            offset = offset - self.pose_error[:3] * self._stiff3
+        self._offset = offset
+
+    def set_force(self, axis: int, force: float) -> None:
+        """The desired force (N) or torque (Nm) on force-controlled ``axis`` (0..5: x, y, z,
+        rx, ry, rz of the task frame) from the next cycle.
+
+        Raises:
+            ValueError: the axis is stiffness-controlled (a force there would be dead).
+        """
+        if not self._force_axes[axis]:
+            raise ValueError(f"axis {axis} is stiffness-controlled: a force there would be dead")
+        f_des = self._f_des.copy()
+        f_des[axis] = float(force)
+        self._f_des = f_des
+
+    @property
+    def desired_force(self) -> Vec:
+        """The desired task-frame wrench on the force-controlled axes now (N, Nm)."""
+        return self._f_des.copy()
+
     # -- the 1 kHz cycle -------------------------------------------------------------------
     def compute(self, state: RobotState) -> Vec:
         check_state(state)
@@ -194,12 +345,25 @@ class Pcac:
                 self.observer.remove_bias()
             f_task = np.zeros(6)
 
-        # Lines 5-11: pose error (with the wiggle) in the task frame.
+        # Lines 5-11: pose error (with the wiggle and the set-point path) in the task frame.
         if self._wiggling:
             R_des, w_ref, dw_ref = self._wiggle(t)
         else:
             R_des = self.R_init
-        e = np.concatenate((self.x_init - dyn.p, dyn.R @ pin.log3(dyn.R.T @ R_des)))
+        v_ref = None
+        if self._offset is None:
+            x_des = self.x_init
+        else:
+            path = self._path
+            if path is not None:
+                offset = (self._path_base + path(t - self._path_t0)) * self._stiff3
+                if self._path_fresh:
+                    self._path_fresh = False
+                else:
+                    v_ref = (offset - self._offset) / self.dt
+                self._offset = offset
+            x_des = self.x_init + Rt @ self._offset
+        e = np.concatenate((x_des - dyn.p, dyn.R @ pin.log3(dyn.R.T @ R_des)))
         e = (e.reshape(2, 3) @ Rt).ravel()
         self.pose_error = e
 
@@ -213,6 +377,8 @@ class Pcac:
             ff = self._Lambda_task[:, 3:] @ dw_ref
             ff[3:] += self._D[3:] * w_ref
             f_task += ff * self._stiff_axes
+        if v_ref is not None:
+            f_task[:3] += self._D[:3] * v_ref
         self.commanded_wrench = f_task
 
         # Line 13, with the nullspace posture term.

@@ -1,4 +1,5 @@
-"""Contact skills on the PCAC (Algorithm 2): press, insert with the wiggle, turn, pull out.
+"""Contact skills on the PCAC (Algorithm 2): press, insert with the wiggle (and a spiral
+search), turn, pull out.
 
 Each starts a PCAC with the parameters of one task of configs/pcac.yaml (the task frame is the
 hand frame at start, so +z points out of the fingers) and watches it: the paper's Task
@@ -7,23 +8,27 @@ reached before t_lim).
 
 One owner for each force: configs/pcac.yaml holds every task's desired forces and torques.
 A skill parameter that names a force (PressButton ``force``, Turn ``torque``, PullOut
-``force``) is left out by default, and then the PCAC task's value is used; set in a tree, it
-replaces that value on its one axis, explicitly. Nothing else changes a force. A tree is
-refused when it names a PCAC task that does not exist, or overrides a force on an axis the
-task controls by stiffness (where a force would be dead).
+``force``, Insert ``search_force``) is left out by default, and then the PCAC task's value is
+used; set in a tree, it replaces that value on its one axis, explicitly (Insert's only while
+it searches: once the part is in, the task's force pushes it home). Nothing else changes a
+force. A tree is refused when it names a PCAC task that does not exist, or overrides a force
+on an axis the task controls by stiffness (where a force would be dead).
 """
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import math
 from dataclasses import dataclass
+from typing import Literal
 
 import numpy as np
 from py_trees.common import Status
+from py_trees.ports import PortInformation
 
 from configs.schema import bounds, param
-from control.pcac import Pcac
+from control.pcac import ArchimedeanSpiral, Pcac
 from control.pcac_config import AXES, PcacParams
 from skills.base import Skill, SkillFailure, SkillParams, timeout_field
 from skills.context import SkillConfigs
@@ -168,6 +173,16 @@ class PressButton(_PcacSkill):
         return Status.RUNNING
 
 
+#: the hand rests on a surface once its depth stayed within this band for REST_S, m
+REST_BAND = 0.0002
+#: s: see REST_BAND
+REST_S = 0.15
+#: at rest, the estimated contact force has reached this fraction of the push
+REST_FORCE = 0.7
+#: s after the spiral's end for the hand to catch up with its set point before giving up
+SPIRAL_SETTLE_S = 0.3
+
+
 @dataclass(frozen=True)
 class InsertParams(SkillParams):
     pcac: str = param("insert_key", doc=_PCAC_DOC)
@@ -179,36 +194,248 @@ class InsertParams(SkillParams):
         open_lo=True,
     )
     t_lim: float = param(
-        6.0, doc="failure when not inserted after this long", unit="s", lo=0.0, open_lo=True
+        6.0,
+        doc="failure when not inserted after this long (with a search: not counting the "
+        "time spent searching)",
+        unit="s",
+        lo=0.0,
+        open_lo=True,
+    )
+    search: Literal["none", "spiral"] = param(
+        "none",
+        doc="once the part rests on the surface short of z_lim: none (push on until t_lim), "
+        "or spiral (move it over the surface on an Archimedean spiral until it drops in)",
+    )
+    search_radius: float | None = param(
+        None,
+        doc="the spiral's outer radius (left out: 3 sigma of the board_belief port at the "
+        "hand's start, clipped to search_radius_min..search_radius_max; without a belief, "
+        "search_radius_max)",
+        unit="m",
+        lo=0.0,
+        hi=0.02,
+        open_lo=True,
+    )
+    search_radius_min: float = param(
+        0.001, doc="the least radius taken from the board belief", unit="m", lo=0.0, hi=0.02
+    )
+    search_radius_max: float = param(
+        0.004,
+        doc="the largest radius taken from the board belief (and the radius without one)",
+        unit="m",
+        lo=0.0,
+        hi=0.02,
+        open_lo=True,
+    )
+    search_pitch: float = param(
+        0.0005,
+        doc="the spiral's distance between turns: below twice the largest miss the hole "
+        "still takes in (its clearance, plus the part's lead-in)",
+        unit="m",
+        lo=0.0,
+        hi=0.01,
+        open_lo=True,
+    )
+    search_speed: float = param(
+        0.005,
+        doc="the set point's speed along the spiral",
+        unit="m/s",
+        lo=0.0,
+        hi=0.05,
+        open_lo=True,
+    )
+    search_force: float | None = param(
+        None,
+        doc="the push along the hand's z until the part is in (left out: the PCAC task's z "
+        "force); lighter than the insertion's, so that the part slides over the surface "
+        "behind the spiral instead of sticking by friction",
+        unit="N",
+        **_FORCE,
+    )
+    drop: float = param(
+        0.0015,
+        doc="the part is in once the hand is this much deeper than where it first rested on "
+        "the surface: the spiral stops where the hand is and the PCAC task's force pushes on "
+        "to z_lim; more than any step the part may drop down short of its hole (the key's "
+        "guide opening, 5 mm above the keyway)",
+        unit="m",
+        lo=0.0,
+        hi=0.02,
+        open_lo=True,
     )
     timeout_s: float = timeout_field(10.0)
+
+    def __post_init__(self) -> None:
+        if self.search_radius_min > self.search_radius_max:
+            raise ValueError(
+                f"search_radius_min ({self.search_radius_min:g} m) is above "
+                f"search_radius_max ({self.search_radius_max:g} m)"
+            )
+        if self.search == "spiral":
+            # the largest it may be: 3 sigma of a belief is clipped to search_radius_max
+            radius = self.search_radius_max if self.search_radius is None else self.search_radius
+            spiral = ArchimedeanSpiral(self.search_pitch, self.search_speed, radius)
+            need = self.t_lim + spiral.duration + SPIRAL_SETTLE_S
+            if self.timeout_s < need:
+                raise ValueError(
+                    f"timeout_s ({self.timeout_s:g} s) leaves no room for the search: t_lim "
+                    f"{self.t_lim:g} s + the spiral to r {radius * 1e3:.1f} mm "
+                    f"{spiral.duration + SPIRAL_SETTLE_S:.1f} s; set timeout_s >= {need:.1f}"
+                )
 
 
 @register
 class Insert(_PcacSkill):
     """Insert along the hand's z with the PCAC's force and wiggle (insertionTask): success
     once the hand has gone ``z_lim`` m deeper than at start, failure at ``t_lim`` s
-    (Algorithm 1, lines 4-8)."""
+    (Algorithm 1, lines 4-8).
+
+    With ``search: spiral`` (a force-guided search, for a part that lands beside its hole
+    when the board pose is a few mm off): it pushes with ``search_force``; once the hand has
+    come to rest on the surface short of ``z_lim`` (its depth still for 0.15 s and the contact
+    force reached), the PCAC's set point follows an Archimedean spiral in the task frame's
+    x-y plane (the stiffness-controlled axes; z stays force-controlled). When the hand is
+    ``drop`` deeper than where it rested, the tip is in: the set point stays at the hand, the
+    task's force pushes on, and ``t_lim`` runs on. The time spent searching does not count
+    towards ``t_lim`` (so ``timeout_s`` must hold t_lim plus the whole spiral: the parameters
+    are refused otherwise). Failure once the spiral has reached its outer radius, naming it.
+    Writes ``insert_pose`` (``base_T_ee`` at success).
+    """
 
     Params = InsertParams
-    summary = "PCAC insertion with wiggle: success at depth z_lim, failure at t_lim"
-    INPUT_PORTS = {}
-    OUTPUT_PORTS = {}
+    summary = "PCAC insertion with wiggle (and spiral search): success at depth z_lim"
+    INPUT_PORTS = {
+        "board_belief": PortInformation(
+            data_type=object,
+            required=False,
+            description="the board pose's belief (its lateral_sigma at the hand sizes the "
+            "spiral search)",
+        )
+    }
+    OUTPUT_PORTS = {
+        "insert_pose": PortInformation(
+            data_type=np.ndarray, description="base_T_ee (4x4) when inserted"
+        )
+    }
+    FORCE_PARAMS = {"search_force": 2}
 
     def start(self) -> None:
-        self._start_pcac()
+        p = self.params
+        self._searching = p.search == "spiral"
+        self._task_force = self.pcac_task().force[2]
+        push = self._task_force
+        if self._searching and p.search_force is not None:
+            push = p.search_force
+        self._push = push
+        self._start_pcac({2: push} if push != self._task_force else None)
+        self._phase = "approach" if self._searching else "insert"
+        self._rest_t, self._rest_depth = self.ctx.now(), 0.0
+        self._search_t0: float | None = None
+        self._search_s = 0.0  # time spent searching, s
+        self._found_r: float | None = None
+        self._spiral: ArchimedeanSpiral | None = None
+        self._radius_source = ""
+
+    def _radius(self) -> float:
+        """The spiral's outer radius, m, and (in ``_radius_source``) where it came from."""
+        p = self.params
+        if p.search_radius is not None:
+            self._radius_source = "search_radius"
+            return p.search_radius
+        belief = self.optional_input("board_belief")
+        sigma_of = getattr(belief, "lateral_sigma", None)
+        if sigma_of is not None:
+            sigma = float(sigma_of(self.T0[:3, 3].copy()))
+            if math.isfinite(sigma) and sigma >= 0.0:
+                self._radius_source = f"3 sigma of the board belief, sigma {sigma * 1e3:.2f} mm"
+                return min(max(3.0 * sigma, p.search_radius_min), p.search_radius_max)
+        self._radius_source = "search_radius_max: no board belief"
+        return p.search_radius_max
+
+    def _lateral(self) -> float:
+        """The hand's distance from its start position across its start z, m."""
+        x, y, _ = self.travel()
+        return math.hypot(float(x), float(y))
 
     def step(self) -> Status:
+        p = self.params
+        now = self.ctx.now()
         depth = float(self.travel()[2])
-        if depth >= self.params.z_lim:
-            self.feedback_message = f"inserted {depth * 1e3:.1f} mm"
-            return Status.SUCCESS
-        if self.elapsed >= self.params.t_lim:
+        if self._phase == "search":
+            self._search_s = now - self._search_t0
+        if depth >= p.z_lim:
+            return self._inserted(depth)
+        if self._phase == "approach":
+            self._watch_rest(depth, now)
+        elif self._phase == "search":
+            if depth - self._rest_depth >= p.drop:
+                self._found()
+            elif self._search_s >= self._spiral.duration + SPIRAL_SETTLE_S:
+                return self.fail(
+                    f"not found by a spiral search to r {self._spiral.radius * 1e3:.1f} mm "
+                    f"({self._radius_source}) in {self._search_s:.1f} s: {depth * 1e3:.1f} of "
+                    f"{p.z_lim * 1e3:.1f} mm"
+                )
+        if self._phase != "search" and self.elapsed - self._search_s >= p.t_lim:
+            searched = ""
+            if self._found_r is not None:
+                searched = f" (found at r {self._found_r * 1e3:.1f} mm)"
+            elif self._phase == "approach":
+                searched = (
+                    f" (no search: never at rest with {REST_FORCE * self._push:.1f} N on, "
+                    f"{float(self.pcac.applied_wrench[2]):.1f} N now)"
+                )
             return self.fail(
-                f"not inserted after {self.params.t_lim:g} s: {depth * 1e3:.1f} of "
-                f"{self.params.z_lim * 1e3:.1f} mm"
+                f"not inserted after {p.t_lim:g} s: {depth * 1e3:.1f} of "
+                f"{p.z_lim * 1e3:.1f} mm{searched}"
             )
         return Status.RUNNING
+
+    def _watch_rest(self, depth: float, now: float) -> None:
+        """Start the spiral once the hand has rested on the surface (depth still, force on)."""
+        if abs(depth - self._rest_depth) > REST_BAND:
+            self._rest_t, self._rest_depth = now, depth
+            return
+        force = float(self.pcac.applied_wrench[2])
+        if now - self._rest_t >= REST_S and force >= REST_FORCE * self._push:
+            self._rest_depth = depth
+            radius = self._radius()
+            self._spiral = ArchimedeanSpiral(
+                self.params.search_pitch, self.params.search_speed, radius
+            )
+            self.pcac.follow(self._spiral)
+            self._search_t0 = now
+            self._phase = "search"
+            self.event(
+                f"search: rested at {depth * 1e3:.1f} mm with {force:.1f} N; spiral to r "
+                f"{radius * 1e3:.1f} mm ({self._radius_source}), "
+                f"{self._spiral.duration:.1f} s"
+            )
+
+    def _found(self) -> None:
+        """The tip is in: the set point stays at the hand, the task's force pushes on."""
+        self.pcac.hold_path(recentre=True)
+        if self._push != self._task_force:
+            self.pcac.set_force(2, self._task_force)
+        self._found_r = self._lateral()
+        self._phase = "insert"
+        self.event(
+            f"search: in at r {self._found_r * 1e3:.1f} mm after {self._search_s:.1f} s "
+            f"(the spiral at r {self._spiral.radius_at(self._search_s) * 1e3:.1f} of "
+            f"{self._spiral.radius * 1e3:.1f} mm)"
+        )
+
+    def _inserted(self, depth: float) -> Status:
+        # built outside a tree (its ports never set up), nobody reads the pose
+        with contextlib.suppress(RuntimeError):
+            self.output("insert_pose", self.hand_pose())
+        message = f"inserted {depth * 1e3:.1f} mm"
+        if self._found_r is not None:
+            message += f", found at r {self._found_r * 1e3:.1f} mm"
+        elif self._searching:
+            message += f", no search needed (r {self._lateral() * 1e3:.1f} mm)"
+        self.feedback_message = message
+        return Status.SUCCESS
 
 
 @dataclass(frozen=True)
