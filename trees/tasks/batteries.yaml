@@ -94,7 +94,13 @@ trees:
                   ports: {offset: "{cell_offset}"}
                   params: {task: "${hole}", height: 0.032, symmetric: true,
                            planned: false}
-              - Insert: {name: insert, params: {pcac: insert_battery, z_lim: 0.026, t_lim: 3.0}}
+              # a light spiral on the hole's rim until the cell drops in (a cell shifts in
+              # the grip: a wider search)
+              - Insert:
+                  name: insert
+                  params: {pcac: insert_battery, z_lim: 0.026, t_lim: 3.0, search: spiral,
+                           search_force: 3.0, search_pitch: 0.0015, search_speed: 0.005,
+                           drop: 0.0015, search_radius_max: 0.005, timeout_s: 14.0}
   batteries:
     root:
       sequence:

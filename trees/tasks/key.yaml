@@ -70,7 +70,13 @@ trees:
                   ports: {offset: "{key_offset}"}
                   params: {task: "${lock}", height: 0.024, planned: false,
                            symmetric: true, wrist_room_deg: -100.0}
-              - Insert: {name: insert, params: {pcac: insert_key, z_lim: 0.0238, t_lim: 6.0}}
+              # on the cylinder's top, a light spiral in the hole's plane, sized from the
+              # belief's uncertainty, until the tip drops into the keyway
+              - Insert:
+                  name: insert
+                  params: {pcac: insert_key, z_lim: 0.0238, t_lim: 6.0, search: spiral,
+                           search_force: 3.0, search_pitch: 0.0005, search_speed: 0.005,
+                           drop: 0.006, timeout_s: 28.0}
   key_alone:
     root:
       sequence:
