@@ -25,7 +25,7 @@ probe:
 guarded:
   speed: 0.02
   force: 4.0
-  tare_s: 0.25
+  tare_s: 0.45
   confirm_s: 0.005
   stiffness: [1500.0, 100.0]      # N/m, Nm/rad
 

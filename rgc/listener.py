@@ -7,9 +7,8 @@ from __future__ import annotations
 import sys
 from typing import TYPE_CHECKING, Any, TextIO
 
-import py_trees
-
 import numpy as np
+import py_trees
 
 from rgc.report import BoardUpdate, ComputeCall, ComputeReport
 from skills.context import SkillContext

@@ -262,15 +262,15 @@ class RefineBoard(JointMotion):
         x, y = t.xy
         if t.kind == "surface":
             start_b = np.array([x, y, cfg.clearance + cfg.probe.tip])
-            end_b = start_b - [0.0, 0.0, cfg.clearance + self.params.reach]
-            above_b = start_b + [0.0, 0.0, _ABOVE]
+            end_b = start_b - np.array([0.0, 0.0, cfg.clearance + self.params.reach])
+            above_b = start_b + np.array([0.0, 0.0, _ABOVE])
             yaws = [0.0, 90.0, 180.0, -90.0] if t.yaw_deg is None else [t.yaw_deg, t.yaw_deg + 180]
         else:
             n = np.array([*t.normal, 0.0])
             support = width / 2 + cfg.probe.pad_thickness  # the pads' face along the hand y
             start_b = np.array([x, y, cfg.probe.tip - cfg.depth]) + n * (cfg.clearance + support)
             end_b = start_b - n * (cfg.clearance + self.params.reach)
-            above_b = start_b + [0.0, 0.0, cfg.depth + _ABOVE]
+            above_b = start_b + np.array([0.0, 0.0, cfg.depth + _ABOVE])
             yaw = math.degrees(math.atan2(t.normal[0], -t.normal[1]))  # hand y along -normal
             yaws = [yaw, yaw + 180.0]
         R_now = self.hand_pose()[:3, :3]
@@ -328,7 +328,10 @@ class RefineBoard(JointMotion):
 
     def _line(self, goal: Mat) -> None:
         self.controller = CartesianLineController(
-            self.ctx.model, goal, speed=_LINE_SPEED, previous_user_torque=self.previous_user_torque()
+            self.ctx.model,
+            goal,
+            speed=_LINE_SPEED,
+            previous_user_torque=self.previous_user_torque(),
         )
         self.set_controller(self.controller)
 
@@ -347,9 +350,7 @@ class RefineBoard(JointMotion):
         u = -(R_board @ n)  # the touch's direction, base frame
         reach = cfg.probe.support(contact[:3, :3].T @ u, width)
         point = contact[:3, 3] + reach * u
-        return Observation(
-            self._touch.name, point, [t.xy[0], t.xy[1], 0.0], [n], [cfg.sigma.edge]
-        )
+        return Observation(self._touch.name, point, [t.xy[0], t.xy[1], 0.0], [n], [cfg.sigma.edge])
 
     def step(self) -> Status:
         phase = self._phase
@@ -381,7 +382,9 @@ class RefineBoard(JointMotion):
                     return Status.RUNNING
                 self._found.append(obs)
                 self._belief = self._prior.update(self._found, "touch")
-                shift = np.linalg.norm(self._belief.base_T_board[:3, 3] - before.base_T_board[:3, 3])
+                shift = np.linalg.norm(
+                    self._belief.base_T_board[:3, 3] - before.base_T_board[:3, 3]
+                )
                 travel = float(np.linalg.norm(c.contact_pose[:3, 3] - c.p0))
                 self.event(
                     f"{obs.name}: contact after {travel * 1e3:.1f} mm (expected "
@@ -390,8 +393,10 @@ class RefineBoard(JointMotion):
                 self._back_off()
             elif c.done and c.t - c.duration > 0.2:
                 self._missed.append(self._touch.name)
-                self.event(f"{self._touch.name}: no contact within {self.params.reach * 1e3:.0f} "
-                           "mm past the expected surface (missed)")
+                self.event(
+                    f"{self._touch.name}: no contact within {self.params.reach * 1e3:.0f} "
+                    "mm past the expected surface (missed)"
+                )
                 self._back_off()
         elif phase == "retreat":
             if _line_done(self, self.controller):
@@ -407,7 +412,9 @@ class RefineBoard(JointMotion):
             missed = f"; missed: {', '.join(self._missed)}" if self._missed else ""
             if self._outliers:
                 missed += f"; outliers: {', '.join(self._outliers)}"
-            return self.fail(f"{n} touches found the board, {self.params.min_touches} needed{missed}")
+            return self.fail(
+                f"{n} touches found the board, {self.params.min_touches} needed{missed}"
+            )
         publish(self, self._prior, self._belief, f"refined by {n} touches")
         D = np.linalg.inv(self._prior.base_T_board) @ self._belief.base_T_board
         self.feedback_message = (

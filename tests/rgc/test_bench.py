@@ -86,7 +86,9 @@ def test_a_two_run_bench_writes_tables_that_count_the_reports(key_bench: Path) -
     assert s["table_i"]["trans_mm"]["std"] == pytest.approx(statistics.stdev(trans))
     # Algorithm 1: the key insertion node's attempts
     # (the first round's node: "insert again" runs a second one, "... #2", only after it)
-    (retry,) = [row for row in s["retry_adapt"] if row["node"] == "key/insert/insert key (Algorithm 1)"]
+    (retry,) = [
+        row for row in s["retry_adapt"] if row["node"] == "key/insert/insert key (Algorithm 1)"
+    ]
     attempts = [k["attempts"] for r in runs for k in r["skills"] if k["name"] == retry["node"]]
     assert retry["runs"] == 2 and retry["retries"] == sum(a - 1 for a in attempts)
     # skills against the judge: the key subtree's belief against the key switch

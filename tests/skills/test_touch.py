@@ -58,7 +58,7 @@ def test_a_contact_far_from_the_prediction_is_an_outlier() -> None:
 def test_an_observation_along_one_axis_moves_the_belief_along_that_axis_only() -> None:
     prior = BoardBelief.from_estimate(TRUE, [0.003] * 3, np.radians([0.3, 0.3, 0.4]))
     f = np.array([-0.055, -0.05, 0.0])
-    seen = TRUE[:3, :3] @ (f + [0.0, 0.002, 0.0]) + TRUE[:3, 3]  # 2 mm along board y
+    seen = TRUE[:3, :3] @ (f + np.array([0.0, 0.002, 0.0])) + TRUE[:3, 3]  # 2 mm along board y
     after = prior.update([Observation("keyhole", seen, f, [[0.0, 1.0, 0.0]], [4e-4])], "key")
     moved = np.linalg.inv(TRUE) @ after.base_T_board
     at_f = moved[:3, :3] @ f + moved[:3, 3] - f
