@@ -27,7 +27,7 @@ guarded:
   force: 4.0
   tare_s: 0.45
   confirm_s: 0.005
-  stiffness: [1500.0, 100.0]      # N/m, Nm/rad
+  stiffness: [3000.0, 150.0]      # N/m, Nm/rad: stiff, so that joint friction slows the hand little
 
 # 1-sigma of one touch along its normal: encoder offsets (0.2-0.5 mrad at 0.6 m: 0.1-0.3 mm),
 # the contact's softness and the detection's lag (10 mm/s x a few ms).

@@ -4,10 +4,10 @@ contact (the force observer, no force sensor), and records where that was.
 The set point moves at constant speed along the line. Once it cruises (``tare_s`` after the
 start, so that the arm's acceleration and its joints' sliding friction are in the estimate),
 the momentum observer is tared; from then on, the force the hand applies along the motion,
-``-F_ext . u``, is watched. When it exceeds ``force`` N for ``confirm_s`` s and the hand
-slows to less than half the set speed within 50 ms of that (a joint's friction changing sign
-near the base shows as newtons at the hand, but leaves the hand moving), the controller
-records the hand pose of the cycle where the force first rose (``contact_pose``, from the
+``-F_ext . u``, is watched. When it exceeds ``force`` N with the hand stopped (slower than a
+quarter of the set speed: the estimate also holds the joints' friction, which near the base
+is newtons at the hand and slows the hand without stopping it) for ``confirm_s`` s, the
+controller records the hand pose of the first of those cycles (``contact_pose``, from the
 encoders) and holds the set point where the hand is: the push ends, the hand rests on the
 contact with the little force the hold leaves.
 """
@@ -25,8 +25,8 @@ from control.observer import MomentumObserver
 Vec = NDArray[np.float64]
 Mat = NDArray[np.float64]
 
-#: s: a contact has slowed the hand below half the set speed this soon after the force rose
-_STOP_WITHIN_S = 0.05
+#: the hand counts as stopped below this fraction of the set speed
+_STOPPED = 0.25
 
 
 class GuardedLineController(CartesianLineController):
@@ -92,19 +92,17 @@ class GuardedLineController(CartesianLineController):
         self.applied_force = float(-F_ext[:3] @ u)
         if self.contact_pose is not None:
             return tau
-        # a contact stops the hand (the set point goes on) soon after the force rises; a step
-        # in the estimate alone (a joint's friction changing sign: near the base, newtons at
-        # the hand) leaves it moving. The contact is where the force first rose.
+        # a contact stops the hand while the set point goes on. The force alone is not
+        # enough: the estimate also holds the joints' friction (near the base, many newtons at
+        # the hand), which only slows the hand. The contact is where the hand stopped.
         speed = float((dyn.J[:3] @ state.dq) @ u)
-        if self.applied_force < self.threshold:
+        if self.applied_force < self.threshold or speed >= _STOPPED * self.speed:
             self._above_since = None
         elif self._above_since is None:
             self._above_since = self.t
             self._candidate = np.eye(4)
             self._candidate[:3, :3], self._candidate[:3, 3] = dyn.R, dyn.p
-        elif self.t - self._above_since > _STOP_WITHIN_S:
-            self._above_since = None  # not a contact: look again
-        elif self.t - self._above_since >= self.confirm_s - 1e-9 and speed < 0.5 * self.speed:
+        elif self.t - self._above_since >= self.confirm_s - 1e-9:
             self.contact_pose = self._candidate
             self._hold = (dyn.p.copy(), dyn.R.copy())
         return tau

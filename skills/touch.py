@@ -342,7 +342,15 @@ class RefineBoard(JointMotion):
         R_board = self._belief.base_T_board[:3, :3]
         width = self.ctx.robot.state().gripper_width
         if t.kind == "surface":
-            point = contact[:3, 3] + contact[:3, :3] @ [0.0, 0.0, cfg.probe.tip]
+            # the pads' lowest corner: the hand under impedance is tilted a little
+            up = R_board[:, 2]
+            R = contact[:3, :3]
+            corner = [
+                -np.sign(up @ R[:, 0]) * cfg.probe.half_x,
+                -np.sign(up @ R[:, 1]) * (width / 2 + cfg.probe.pad_thickness),
+                cfg.probe.tip,
+            ]
+            point = contact[:3, 3] + R @ corner
             return Observation(
                 self._touch.name, point, [t.xy[0], t.xy[1], 0.0], [[0, 0, 1]], [cfg.sigma.surface]
             )
