@@ -156,6 +156,14 @@ class Recorder(RunListener):
         self.rec.log("world/camera/rgb", rr.Image(frame.rgb))
         self.rec.log("world/camera/depth", rr.DepthImage(frame.depth, meter=1.0))
 
+    def on_output(self, who: str, port: str, value: Any) -> None:
+        # the board belief after each update (the camera's, each touch fit, each success);
+        # its error against the truth is the report's, not the recording's
+        if port == "board_pose" and self._cell is not None:
+            self._time(self._cell.time)
+            self.rec.log("world/board_estimate", _transform(np.asarray(value, dtype=float)))
+            self.rec.log("log/board_estimate", rr.TextLog(f"{who}: board_pose updated"))
+
     def on_detection(self, who: str, frame: RgbdFrame, estimate: BoardEstimate) -> None:
         pts = getattr(estimate, "live_px", None)
         if pts is not None and len(pts):

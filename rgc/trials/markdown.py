@@ -115,6 +115,7 @@ def render(s: dict[str, Any], figures: dict[str, str]) -> str:
               "", _figure(figures, "pose_error", "board pose error")]  # fmt: skip
     lines += _budget(s.get("error_budget"))
     lines += _retries(s["retry_adapt"])
+    lines += _searches(s.get("searches"), s.get("recoveries"))
     lines += _agreement(s["agreement"])
     lines += _failures(s["failures"])
     if s.get("recordings"):
@@ -176,6 +177,26 @@ def _retries(rows: list[dict[str, Any]]) -> list[str]:
         "Saved: succeeded after at least one retry and the judge latched the task. The paper's "
         "error handler adapted the key insertion pose in 7 of its 10 runs.",
     ]
+    return out
+
+
+def _searches(searches: list[dict[str, Any]] | None, rec: dict[str, Any] | None) -> list[str]:
+    out = ["", "## Spiral searches and task recoveries", ""]
+    if searches:
+        out += ["| Insert node | found by the spiral | radius median [mm] | max [mm] |",
+                "|---|---|---|---|"]  # fmt: skip
+        for r in searches:
+            out.append(f"| {r['node']} | {r['found']} | {r['median_mm']:.1f} | {r['max_mm']:.1f} |")
+    else:
+        out.append("No spiral search found a hole.")
+    if rec and rec["rows"]:
+        out += ["", "| task | recovery | ran | saved the task |", "|---|---|---|---|"]
+        for r in rec["rows"]:
+            out.append(f"| {r['task']} | {r['recovery']} | {r['ran']} | {r['saved']} |")
+        out += ["", f"Complete trials that needed a recovery: "
+                f"{rec['complete_trials_with_a_recovery']}."]  # fmt: skip
+    else:
+        out += ["", "No task needed a recovery."]
     return out
 
 

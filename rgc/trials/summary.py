@@ -15,6 +15,7 @@ from collections.abc import Sequence
 from typing import Any
 
 from rgc.report import RunReport
+from rgc.trials.recovery import recoveries, searches
 
 Report = RunReport
 
@@ -242,6 +243,8 @@ def summarize(reports: Sequence[Report], **about: Any) -> dict[str, Any]:
         "table_ii": table_ii(reports),
         "table_i": table_i(reports),
         "retry_adapt": retry_adapt(reports),
+        "searches": searches(reports),
+        "recoveries": recoveries(reports),
         "agreement": agreement(reports),
         "failures": failures(reports),
         "run_wall_time_s": _stats(walls),
