@@ -1,15 +1,19 @@
 """Collision-free joint-space motion: OMPL's RRT-Connect (as MoveIt uses) with Pinocchio/coal.
 
 States are checked against the robot's own collision geometry (the URDF's meshes as convex
-hulls, its finger boxes and the attached shapes of environment.yaml), self-collision except the
-SRDF's disabled pairs, and the environment's obstacles (padded). The path is simplified by OMPL
-and time-parametrised by Ruckig (control.trajectory). OMPL's console output is silenced unless
-``verbose``; its random generator is seeded for repeatable plans.
+hulls, its finger boxes and the active attached shapes of environment.yaml), self-collision
+except the SRDF's disabled pairs, and the environment's active obstacles (padded). The robot's
+part is built once per model and set of attached shapes; a checker (one per board pose and
+world state) only adds the obstacles. The path is simplified by OMPL and time-parametrised by
+Ruckig (control.trajectory). OMPL's console output is silenced unless ``verbose``; its random
+generator is seeded for repeatable plans.
 """
 
 from __future__ import annotations
 
 import time
+import weakref
+from collections.abc import Iterable
 from dataclasses import dataclass
 
 import coal
@@ -22,7 +26,7 @@ from ompl import util as ou
 
 from configs.assets import panda_description
 from configs.errors import InputError
-from control.environment import EnvironmentConfig, ShapeConfig, obstacle_poses
+from control.environment import EnvironmentConfig, ShapeConfig, attached_shapes, obstacle_poses
 from control.model import N_ARM, RobotModel
 from control.motion_config import PlannerParams, TrajectoryParams
 from control.trajectory import JointTrajectory, plan_trajectory
@@ -44,14 +48,98 @@ def _shape(shape: ShapeConfig, padding: float) -> coal.CollisionGeometry:
     return coal.Sphere(s[0] + padding)
 
 
+def _add_attached(gm: pin.GeometryModel, m: pin.Model, shape: ShapeConfig) -> None:
+    frame = m.getFrameId(shape.link)
+    if frame >= m.nframes:
+        raise InputError(f"attached shape {shape.name}: no link '{shape.link}'")
+    f = m.frames[frame]
+    placement = f.placement * pin.SE3(shape.pose.T[:3, :3], shape.pose.T[:3, 3])
+    gm.addGeometryObject(
+        pin.GeometryObject(shape.name, f.parentJoint, frame, placement, _shape(shape, 0.0))
+    )
+
+
+def _attached_pairs_fixup(gm: pin.GeometryModel, attached: tuple[ShapeConfig, ...]) -> None:
+    """An attached shape never collides with the link it is fixed to, nor the hand's."""
+    names = {s.name for s in attached}
+    for k in reversed(range(len(gm.collisionPairs))):
+        p = gm.collisionPairs[k]
+        a, b = gm.geometryObjects[p.first], gm.geometryObjects[p.second]
+        if (a.name in names or b.name in names) and (
+            a.parentJoint == b.parentJoint or {a.parentJoint, b.parentJoint} <= {7, 8, 9}
+        ):
+            gm.removeCollisionPair(p)
+
+
+#: per robot model: the URDF's collision geometry with its meshes as convex hulls, and the
+#: robot's part of a checker for each set of attached shapes (geometry and self-collision
+#: pairs); read only, a checker works on a copy. Parsing the URDF takes ~15 ms, the copy ~25 us.
+_URDF_GEOMETRY: weakref.WeakKeyDictionary[RobotModel, pin.GeometryModel] = (
+    weakref.WeakKeyDictionary()
+)
+_ROBOT_GEOMETRY: weakref.WeakKeyDictionary[
+    RobotModel, dict[tuple[ShapeConfig, ...], pin.GeometryModel]
+] = weakref.WeakKeyDictionary()
+
+
+def _urdf_geometry(model: RobotModel) -> pin.GeometryModel:
+    gm = _URDF_GEOMETRY.get(model)
+    if gm is None:
+        panda = panda_description()
+        share = panda.root.parents[2]  # where package://example-robot-data/... resolves
+        gm = pin.buildGeomFromUrdf(
+            model.model, str(panda.urdf), pin.COLLISION, package_dirs=[str(share)]
+        )
+        for g in gm.geometryObjects:
+            if isinstance(g.geometry, coal.BVHModelBase):
+                g.geometry.buildConvexRepresentation(False)
+                g.geometry = g.geometry.convex
+        _URDF_GEOMETRY[model] = gm
+    return gm
+
+
+def robot_geometry(model: RobotModel, attached: tuple[ShapeConfig, ...]) -> pin.GeometryModel:
+    """The robot's collision geometry (the URDF's, with ``attached`` fixed to their links) and
+    its self-collision pairs (all but the SRDF's disabled ones and an attached shape with its
+    own link or the hand), built once per model and attached set.
+
+    The model returned is shared: copy it (``.copy()``) before adding anything.
+
+    Raises:
+        InputError: an attached shape names a link the model lacks.
+    """
+    per_model = _ROBOT_GEOMETRY.setdefault(model, {})
+    gm = per_model.get(attached)
+    if gm is None:
+        m = model.model
+        gm = _urdf_geometry(model).copy()
+        for shape in attached:
+            _add_attached(gm, m, shape)
+        gm.addAllCollisionPairs()
+        pin.removeCollisionPairs(m, gm, str(panda_description().srdf))
+        _attached_pairs_fixup(gm, attached)
+        per_model[attached] = gm
+    return gm
+
+
 class CollisionChecker:
     """Is the robot at q in collision with itself or the environment?
+
+    The robot's part (its geometry and attached shapes, with the self-collision pairs) is
+    built once per model and set of attached shapes (``robot_geometry``); each checker adds the
+    obstacles at their poses.
 
     Args:
         model: the robot model.
         env: the environment model.
         base_T_board: the estimated board pose (board obstacles are left out without one).
         padding: m added around every obstacle.
+        active: the names of the shapes there now (obstacles and attached shapes); None: the
+            environment file's ``active`` flags.
+
+    Raises:
+        UnknownShapeError: a name of ``active`` is no shape of ``env``.
+        InputError: an attached shape names a link the model lacks.
     """
 
     def __init__(
@@ -60,31 +148,14 @@ class CollisionChecker:
         env: EnvironmentConfig,
         base_T_board: Mat | None = None,
         padding: float = 0.01,
+        active: Iterable[str] | None = None,
     ) -> None:
         self.model = model
-        m = model.model
-        panda = panda_description()
-        share = panda.root.parents[2]  # where package://example-robot-data/... resolves
-        gm = pin.buildGeomFromUrdf(m, str(panda.urdf), pin.COLLISION, package_dirs=[str(share)])
-        for g in gm.geometryObjects:
-            if isinstance(g.geometry, coal.BVHModelBase):
-                g.geometry.buildConvexRepresentation(False)
-                g.geometry = g.geometry.convex
-        for shape in env.attached:
-            frame = m.getFrameId(shape.link)
-            if frame >= m.nframes:
-                raise InputError(f"attached shape {shape.name}: no link '{shape.link}'")
-            f = m.frames[frame]
-            placement = f.placement * pin.SE3(shape.pose.T[:3, :3], shape.pose.T[:3, 3])
-            gm.addGeometryObject(
-                pin.GeometryObject(shape.name, f.parentJoint, frame, placement, _shape(shape, 0.0))
-            )
+        self.active = env.default_active if active is None else frozenset(active)
+        gm = robot_geometry(model, attached_shapes(env, self.active)).copy()
         robot = list(range(gm.ngeoms))
-        gm.addAllCollisionPairs()
-        pin.removeCollisionPairs(m, gm, str(panda.srdf))
-        self._attached_pairs_fixup(gm, env)
         self.obstacle_ids: list[int] = []
-        for shape, T in obstacle_poses(env, base_T_board):
+        for shape, T in obstacle_poses(env, base_T_board, self.active):
             gid = gm.addGeometryObject(
                 pin.GeometryObject(
                     shape.name, 0, 0, pin.SE3(T[:3, :3], T[:3, 3]), _shape(shape, padding)
@@ -96,21 +167,9 @@ class CollisionChecker:
                     gm.addCollisionPair(pin.CollisionPair(r, gid))
         self.geom_model = gm
         self.geom_data = pin.GeometryData(gm)
-        self._data = m.createData()
-        self._q = pin.neutral(m)
+        self._data = model.model.createData()
+        self._q = pin.neutral(model.model)
         self.checks = 0
-
-    @staticmethod
-    def _attached_pairs_fixup(gm: pin.GeometryModel, env: EnvironmentConfig) -> None:
-        """An attached shape never collides with the link it is fixed to, nor the hand's."""
-        names = {s.name for s in env.attached}
-        for k in reversed(range(len(gm.collisionPairs))):
-            p = gm.collisionPairs[k]
-            a, b = gm.geometryObjects[p.first], gm.geometryObjects[p.second]
-            if (a.name in names or b.name in names) and (
-                a.parentJoint == b.parentJoint or {a.parentJoint, b.parentJoint} <= {7, 8, 9}
-            ):
-                gm.removeCollisionPair(p)
 
     def in_collision(self, q: Vec, width: float = 0.08) -> bool:
         self.checks += 1

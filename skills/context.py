@@ -5,11 +5,13 @@ Never the simulator: a hardware backend builds the same context from a real robo
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import NDArray
 
+from configs.errors import InputError
 from control.environment import EnvironmentConfig, load_environment
 from control.interfaces import Gripper, Robot
 from control.model import RobotModel
@@ -35,16 +37,20 @@ class SkillRecord:
 
 @dataclass(frozen=True)
 class SkillConfigs:
-    """The user's configs that a tree's parameters name (PCAC tasks, task poses): what a
-    tree is checked against when it is loaded, before anything runs."""
+    """The user's configs that a tree's parameters name (PCAC tasks, task poses, the
+    environment's shapes): what a tree is checked against when it is loaded, before anything
+    runs."""
 
     pcac: dict[str, PcacParams]
     task_poses: TaskPoses
+    environment: EnvironmentConfig = field(default_factory=load_environment)
 
     @classmethod
     def load(cls) -> SkillConfigs:
-        """configs/pcac.yaml and configs/task_poses.yaml."""
-        return cls(pcac=load_pcac_config(), task_poses=load_task_poses())
+        """configs/pcac.yaml, configs/task_poses.yaml and configs/environment.yaml."""
+        return cls(
+            pcac=load_pcac_config(), task_poses=load_task_poses(), environment=load_environment()
+        )
 
 
 @dataclass
@@ -62,6 +68,10 @@ class SkillContext:
         hooks: where skills report events, captures, detections, controllers and outputs
             (the run's observers listen there).
         records: each skill node's record, by node name.
+        world: the world state: the names of the environment's shapes there now (obstacles
+            and attached shapes); at first those of environment.yaml with ``active: true``,
+            then as ``update_world`` (the UpdateWorld skill) changes it. Planning keeps out of
+            these.
     """
 
     robot: Robot
@@ -76,17 +86,49 @@ class SkillContext:
     environment: EnvironmentConfig = field(default_factory=load_environment)
     hooks: RunHooks = field(default_factory=RunHooks)
     records: dict[str, SkillRecord] = field(default_factory=dict)
-    _planners: dict[bytes, Planner] = field(default_factory=dict)
+    world: frozenset[str] = field(init=False)
+    _planners: dict[tuple[bytes, frozenset[str]], Planner] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        self.world = self.environment.default_active
 
     def now(self) -> float:
         return self.robot.state().t
 
+    def update_world(
+        self, add: Iterable[str] = (), remove: Iterable[str] = ()
+    ) -> tuple[list[str], list[str]]:
+        """Switch the environment's shapes ``add`` on and ``remove`` off.
+
+        Returns:
+            The names that this switched on and off (those already so are left out).
+
+        Raises:
+            UnknownShapeError: a name is no shape of the environment.
+            InputError: a name is both added and removed.
+        """
+        add, remove = list(dict.fromkeys(add)), list(dict.fromkeys(remove))
+        self.environment.require([*add, *remove])
+        both = sorted(set(add) & set(remove))
+        if both:
+            raise InputError(f"shape {both[0]} is both added to the world and removed from it")
+        added = [n for n in add if n not in self.world]
+        removed = [n for n in remove if n in self.world]
+        self.world = (self.world | set(added)) - set(removed)
+        return added, removed
+
     def planner(self, base_T_board: NDArray[np.float64] | None) -> Planner:
-        """A planner whose environment holds the board at ``base_T_board`` (cached)."""
-        key = b"" if base_T_board is None else np.round(base_T_board, 9).tobytes()
+        """A planner whose environment holds the board at ``base_T_board`` and the shapes of
+        the world state now (cached by both)."""
+        pose = b"" if base_T_board is None else np.round(base_T_board, 9).tobytes()
+        key = (pose, self.world)
         if key not in self._planners:
             checker = CollisionChecker(
-                self.model, self.environment, base_T_board, self.motion.planner.obstacle_padding
+                self.model,
+                self.environment,
+                base_T_board,
+                self.motion.planner.obstacle_padding,
+                active=self.world,
             )
             self._planners[key] = Planner(checker, self.motion.planner)
         return self._planners[key]
