@@ -170,6 +170,10 @@ class Skill(PortsMixin, py_trees.behaviour.Behaviour):
     def terminate(self, new_status: Status) -> None:
         self.finish(new_status)
         rec = self.record
+        if new_status == Status.INVALID and rec.status in ("SUCCESS", "FAILURE"):
+            # a parent resetting a finished child (a selector moving on, Algorithm 1 running
+            # its child again): the record keeps the outcome
+            return
         rec.t_end = self.ctx.now()
         rec.status = new_status.name
         if new_status == Status.FAILURE:

@@ -215,7 +215,11 @@ def test_a_missing_input_port_fails_with_the_port_name(model, configs) -> None:
 # -- the timeout's bound, for every registered skill ------------------------------------------
 
 #: what a skill's Params needs besides its defaults to be valid at all
-_REQUIRED = {"MoveToTaskPose": {"task": "button_blue"}, "MoveLinear": {"distance": 0.05}}
+_REQUIRED = {
+    "MoveToTaskPose": {"task": "button_blue"},
+    "MoveLinear": {"distance": 0.05},
+    "ObserveFeature": {"task": "keyhole"},
+}
 
 
 @pytest.mark.parametrize("name", skill_names())

@@ -29,6 +29,8 @@ trees:
                        turn_hand: false, tolerance: 0.01}
           - GripperMove: {name: release tab, params: {width: 0.08}}
           - MoveLinear: {name: back off, params: {axis: z, frame: board, distance: 0.08, tolerance: 0.01}}
+          # the lid now stands up behind the cells: the planner keeps out of it
+          - UpdateWorld: {name: lid is open, params: {add: [lid_open]}}
   cell:
     # the grip on a cell is symmetric; the nominal way keeps the hand's camera off the open
     # lid behind the cells, the half-turned one is taken only when the nominal is out of reach
@@ -60,6 +62,7 @@ trees:
           # the fingers centre the cell along their closing axis (the task's y)
           - ObserveFeature: {name: hole seen, params: {task: "${hole}", axes: [y], sigma: 0.0005}}
           - GripperMove: {name: release, params: {width: 0.03}}
+          - UpdateWorld: {name: cell stored, params: {add: ["cell_in_${hole}"]}}
           - MoveLinear: {name: retreat, params: {axis: z, frame: board, distance: 0.06}}
   pick_cell:
     params: {cell: battery_1, turns: []}

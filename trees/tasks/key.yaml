@@ -23,6 +23,7 @@ trees:
                     children:
                       - subtree: {tree: relocalize}
                       - subtree: {tree: pick_key, name: pick, params: {key: "${key}"}}
+          - UpdateWorld: {name: key taken, params: {remove: [key_in_holder]}}
           - selector:
               name: insert key
               children:
@@ -38,6 +39,7 @@ trees:
           # +90 deg about the board normal = -90 deg about the hand z, which points down
           - Turn: {name: turn key, params: {angle_deg: "${angle_deg}"}}
           - GripperMove: {name: release key, params: {width: 0.03}}
+          - UpdateWorld: {name: key in lock, params: {add: [key_in_lock]}}
           - MoveLinear: {name: retreat, params: {axis: z, frame: board, distance: 0.06}}
   pick_key:
     params: {key: key}

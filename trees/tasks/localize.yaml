@@ -21,7 +21,10 @@ trees:
       sequence:
         name: relocalize
         children:
-          - GripperMove: {name: let go, params: {width: 0.03}}
+          # open as for a cell (the pads clear of its neighbour); blocked is fine
+          - force_success:
+              child:
+                GripperMove: {name: let go, params: {width: 0.024}}
           - force_success:
               child:
                 MoveLinear: {name: back off, params: {axis: z, frame: board, distance: 0.05,

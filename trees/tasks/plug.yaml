@@ -22,6 +22,7 @@ trees:
                     children:
                       - subtree: {tree: relocalize}
                       - subtree: {tree: pick_plug, name: pick, params: {from: "${from}"}}
+          - UpdateWorld: {name: plug taken, params: {remove: ["${from}"]}}
           - selector:
               name: insert plug
               children:
@@ -35,6 +36,7 @@ trees:
           # hand's y is the port's
           - ObserveFeature: {name: port seen, params: {task: "${to}", axes: [y], sigma: 0.0005}}
           - GripperMove: {name: release plug, params: {width: 0.03}}
+          - UpdateWorld: {name: plug seated, params: {add: ["${to}"]}}
           - MoveLinear: {name: retreat, params: {axis: z, frame: board, distance: 0.06}}
   pick_plug:
     params: {from: plug_start}
