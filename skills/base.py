@@ -245,10 +245,12 @@ class Skill(PortsMixin, py_trees.behaviour.Behaviour):
 def coerce_strings(cls: type, values: dict[str, Any]) -> dict[str, Any]:
     """Parameters given as text (XML attributes: "0.5", "true", "0.04;0;0.02") as YAML values,
     except for the fields that are strings."""
-    text_fields = {
-        f.name for f in dataclasses.fields(cls) if "str" in str(f.type) or "Literal" in str(f.type)
-    }
     seq_fields = {f.name for f in dataclasses.fields(cls) if "tuple" in str(f.type)}
+    text_fields = {
+        f.name
+        for f in dataclasses.fields(cls)
+        if ("str" in str(f.type) or "Literal" in str(f.type)) and f.name not in seq_fields
+    }
     out = {}
     for key, value in values.items():
         if isinstance(value, str) and key not in text_fields:

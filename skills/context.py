@@ -21,6 +21,7 @@ from control.planner import CollisionChecker, Planner
 from perception.interfaces import BoardLocalizer, Camera
 from skills.hooks import RunHooks
 from skills.task_poses import TaskPoses, load_task_poses
+from skills.touch_config import TouchConfigs, load_touch_config
 
 
 @dataclass
@@ -44,12 +45,16 @@ class SkillConfigs:
     pcac: dict[str, PcacParams]
     task_poses: TaskPoses
     environment: EnvironmentConfig = field(default_factory=load_environment)
+    touch: TouchConfigs = field(default_factory=load_touch_config)
 
     @classmethod
     def load(cls) -> SkillConfigs:
-        """configs/pcac.yaml, configs/task_poses.yaml and configs/environment.yaml."""
+        """configs/pcac.yaml, task_poses.yaml, environment.yaml and touch.yaml."""
         return cls(
-            pcac=load_pcac_config(), task_poses=load_task_poses(), environment=load_environment()
+            pcac=load_pcac_config(),
+            task_poses=load_task_poses(),
+            environment=load_environment(),
+            touch=load_touch_config(),
         )
 
 
@@ -64,7 +69,7 @@ class SkillContext:
         overhead: ``base_T_ee`` of the first view to localise the board from (the detector's
             overhead pose, configs/detector.yaml), or None.
         model: the Pinocchio robot model.
-        motion, pcac, task_poses, environment: the user's configs.
+        motion, pcac, task_poses, environment, touch: the user's configs.
         hooks: where skills report events, captures, detections, controllers and outputs
             (the run's observers listen there).
         records: each skill node's record, by node name.
@@ -84,6 +89,7 @@ class SkillContext:
     pcac: dict[str, PcacParams] = field(default_factory=load_pcac_config)
     task_poses: TaskPoses = field(default_factory=load_task_poses)
     environment: EnvironmentConfig = field(default_factory=load_environment)
+    touch: TouchConfigs = field(default_factory=load_touch_config)
     hooks: RunHooks = field(default_factory=RunHooks)
     records: dict[str, SkillRecord] = field(default_factory=dict)
     world: frozenset[str] = field(init=False)

@@ -12,7 +12,6 @@ every update also writes its mean to ``board_pose``, which the motions read.
 
 from __future__ import annotations
 
-import functools
 import math
 from dataclasses import dataclass
 from typing import Literal
@@ -33,7 +32,7 @@ from skills.context import SkillConfigs
 from skills.joint_motion import JointMotion
 from skills.motion import POSE_PORT
 from skills.registry import register
-from skills.touch_config import TouchConfig, TouchConfigs, load_touch_config
+from skills.touch_config import TouchConfig
 
 Mat = NDArray[np.float64]
 
@@ -62,12 +61,6 @@ PRIOR_PORT = PortInformation(
 UPDATE_KEYS = {"estimate": "board_pose", "prior": "board_belief"}
 
 
-@functools.cache
-def touch_config() -> TouchConfigs:
-    """configs/touch.yaml, loaded once per process."""
-    return load_touch_config()
-
-
 def current_belief(skill: Skill) -> BoardBelief:
     """The belief so far (port ``prior``) when it is that of the estimate (port ``estimate``);
     else the camera prior of configs/touch.yaml around the estimate."""
@@ -76,7 +69,7 @@ def current_belief(skill: Skill) -> BoardBelief:
     if isinstance(belief, BoardBelief) and np.allclose(belief.base_T_board, board, atol=1e-9):
         return belief
     # no belief yet, or the estimate is newer (a later LocateBoard): the camera prior
-    prior = touch_config().prior
+    prior = skill.ctx.touch.prior
     return BoardBelief.from_estimate(board, prior.sigma_xyz, prior.sigma_rpy)
 
 
@@ -101,7 +94,7 @@ def _line_done(skill: Skill, c: CartesianLineController) -> bool:
 
 
 def _guarded(skill: Skill, goal: Mat) -> GuardedLineController:
-    g = touch_config().guarded
+    g = skill.ctx.touch.guarded
     return GuardedLineController(
         skill.ctx.model,
         goal,
@@ -228,18 +221,18 @@ class RefineBoard(JointMotion):
 
     @classmethod
     def check(cls, params: SkillParams, configs: SkillConfigs) -> tuple[str, str] | None:
-        known = touch_config().touches
+        known = configs.touch.touches
         for name in params.touches:  # type: ignore[attr-defined]
             if name not in known:
                 return "touches", f"no touch '{name}' in touch.yaml; known: {sorted(known)}"
         return None
 
     def start(self) -> None:
-        cfg = touch_config()
+        cfg = self.ctx.touch
         names = self.params.touches or tuple(cfg.touches)
         self._prior = current_belief(self)
         if self.params.start_from == "camera":
-            prior = touch_config().prior
+            prior = cfg.prior
             self._prior = BoardBelief.from_estimate(
                 self._prior.base_T_board, prior.sigma_xyz, prior.sigma_rpy
             )
@@ -255,7 +248,7 @@ class RefineBoard(JointMotion):
     # -- the touches -------------------------------------------------------------------------
     def _plan(self, name: str) -> list[_Touch]:
         """The poses of touch ``name`` from the belief so far (base frame)."""
-        cfg = touch_config()
+        cfg = self.ctx.touch
         t = cfg.touches[name]
         board = self._belief.base_T_board
         width = self.ctx.robot.state().gripper_width
@@ -337,7 +330,7 @@ class RefineBoard(JointMotion):
 
     def _observe(self, contact: Mat) -> Observation:
         """What the contact at hand pose ``contact`` says about the board."""
-        cfg = touch_config()
+        cfg = self.ctx.touch
         t = self._touch.config
         R_board = self._belief.base_T_board[:3, :3]
         width = self.ctx.robot.state().gripper_width
@@ -371,7 +364,7 @@ class RefineBoard(JointMotion):
         elif phase == "descend":
             if _line_done(self, self.controller):
                 self._phase = "probe"
-                self._touch_expected = touch_config().clearance
+                self._touch_expected = self.ctx.touch.clearance
                 self.controller = _guarded(self, self._touch.end)
                 self.set_controller(self.controller)
         elif phase == "probe":
@@ -380,7 +373,7 @@ class RefineBoard(JointMotion):
                 obs = self._observe(c.contact_pose)
                 before = self._belief
                 distance = before.mahalanobis(obs)
-                if distance > touch_config().gate:
+                if distance > self.ctx.touch.gate:
                     self._outliers.append(self._touch.name)
                     self.event(
                         f"{obs.name}: contact {distance:.1f} sigma from the expected surface: "

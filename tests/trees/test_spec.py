@@ -134,7 +134,14 @@ SHIPPED = [TREES_DIR / "taskboard.yaml", *sorted((TREES_DIR / "tasks").glob("*.y
 
 def test_the_shipped_trees_are_there() -> None:
     names = {p.name for p in SHIPPED if p.is_file()}
-    assert names == {"taskboard.yaml", "buttons.yaml", "key.yaml", "plug.yaml", "batteries.yaml"}
+    assert names == {
+        "taskboard.yaml",
+        "localize.yaml",
+        "buttons.yaml",
+        "key.yaml",
+        "plug.yaml",
+        "batteries.yaml",
+    }
 
 
 @pytest.mark.parametrize("path", SHIPPED, ids=lambda p: p.name)
@@ -142,7 +149,10 @@ def test_every_shipped_tree_validates_and_locates_the_board_first(path: Path) ->
     tf = parse_tree_file(path)
     leaves = [n for n in tf.root.iterate() if n.skill]
     assert leaves[0].skill == "LocateBoard"
-    assert {"GripperMove", "MoveToTaskPose", "PressButton"} <= {n.skill for n in leaves}
+    if path.name == "localize.yaml":  # the camera, then touch
+        assert [n.skill for n in leaves[:3]] == ["LocateBoard", "GripperMove", "RefineBoard"]
+    else:
+        assert {"GripperMove", "MoveToTaskPose", "PressButton"} <= {n.skill for n in leaves}
 
 
 def test_a_bad_subtree_argument_is_blamed_on_the_call_site(tmp_path: Path) -> None:
