@@ -21,6 +21,7 @@ from numpy.typing import NDArray
 from py_trees.common import Status
 from py_trees.ports import PortInformation
 
+from configs.errors import RgcError
 from configs.schema import param
 from control.cartesian import CartesianLineController
 from control.guarded import GuardedLineController
@@ -302,10 +303,14 @@ class RefineBoard(JointMotion):
                 except IkError as exc:
                     reasons.append(str(exc))
                     continue
+                try:
+                    self.go(q, self._plan_board, True)
+                except RgcError as exc:  # no collision-free path there: the next candidate
+                    reasons.append(str(exc))
+                    continue
                 self._touch = touch
                 self.goal_pose = touch.above
                 self._phase = "approach"
-                self.go(q, self._plan_board, True)
                 return
             self.event(f"{name}: out of reach, skipped ({'; '.join(reasons)})")
         self._phase = "done"
