@@ -80,9 +80,21 @@ def _config_names(kind: str, param: str) -> tuple[str, Names] | None:
     """The config file whose names a parameter takes, and how to list them; None if none."""
     if param == "pcac":
         return "configs/pcac.yaml", _pcac_tasks
-    if (kind, param) == ("MoveToTaskPose", "task"):
+    if (kind, param) in (("MoveToTaskPose", "task"), ("ObserveFeature", "task")):
         return "configs/task_poses.yaml", _task_poses
+    if (kind, param) in (("UpdateWorld", "add"), ("UpdateWorld", "remove")):
+        return "configs/environment.yaml", _shape_names
+    if (kind, param) == ("RefineBoard", "touches"):
+        return "configs/touch.yaml", _touch_names
     return None
+
+
+def _shape_names(configs: SkillConfigs) -> list[str]:
+    return list(configs.environment.names)
+
+
+def _touch_names(configs: SkillConfigs) -> list[str]:
+    return list(configs.touch.touches)
 
 
 @dataclass(frozen=True)

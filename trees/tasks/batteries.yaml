@@ -95,8 +95,9 @@ trees:
               - MoveToTaskPose:
                   name: pre-insertion
                   ports: {offset: "{cell_offset}"}
-                  params: {task: "${hole}", height: 0.032, symmetric: true,
-                           planned: false}
+                  # planned: the half-turned grip swings the hand across the open lid's
+                  # top edge on a straight joint-space segment (and knocks the lid shut)
+                  params: {task: "${hole}", height: 0.032, symmetric: true}
               # a light spiral on the hole's rim until the cell drops in (a cell shifts in
               # the grip: a wider search)
               - Insert:
