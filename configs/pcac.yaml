@@ -43,8 +43,10 @@ defaults:
 tasks:
   hold: {}
   press_button:
+    # the estimate also holds the joints' friction: a real arm pressing at an estimated 10 N
+    # stalled with the cap 1.6 of its 4 mm down (5.2 N bottoms it out; seed 9002, real)
     stiffness: {z: 0.0}
-    force: {z: 10.0}
+    force: {z: 16.0}
   insert_key:
     stiffness: {z: 0.0}
     force: {z: 6.0}

@@ -109,6 +109,10 @@ class _PcacSkill(Skill):
         return math.atan2(R[1, 0], R[0, 0])
 
 
+#: rad/s on every joint: the pressing hand has stopped (the cap bottomed out)
+PRESS_STILL = 0.01
+
+
 @dataclass(frozen=True)
 class PressButtonParams(SkillParams):
     pcac: str = param("press_button", doc=_PCAC_DOC)
@@ -140,7 +144,7 @@ class PressButtonParams(SkillParams):
 @register
 class PressButton(_PcacSkill):
     """Press along the hand's z with ``force`` N; the Task Supervisor's check: the estimated
-    contact force stays at least ``reached`` x force for ``hold_s`` s."""
+    contact force stays at least ``reached`` x force for ``hold_s`` s with the hand still."""
 
     Params = PressButtonParams
     summary = "press with a force until the force is reached and held"
@@ -162,7 +166,9 @@ class PressButton(_PcacSkill):
                 f"no contact within {p.max_travel * 1e3:.0f} mm (pressed {depth * 1e3:.0f} mm)"
             )
         force = float(self.pcac.applied_wrench[2])
-        if force >= p.reached * self._force:
+        # held with the hand still: while it moves, the estimate also holds the joints'
+        # sliding friction (a press read 9.9 N with the cap 1.4 of its 4 mm down, seed 9002)
+        if force >= p.reached * self._force and self.settled(PRESS_STILL):
             now = self.ctx.now()
             self._held_since = self._held_since if self._held_since is not None else now
             if now - self._held_since >= p.hold_s:

@@ -14,7 +14,7 @@ def test_shipped_tasks_load_and_are_hybrid_per_axis() -> None:
     tasks = load_pcac_config()
     press = tasks["press_button"]
     assert press.force_axes == (False, False, True, False, False, False)
-    assert press.force[2] == 10.0
+    assert press.force[2] == 16.0
     assert tasks["insert_key"].wiggle.enabled
     assert not tasks["hold"].wiggle.enabled
 

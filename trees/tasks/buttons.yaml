@@ -1,5 +1,6 @@
 # Press a push button of the board: the start (blue) or stop (red) button.
 # Runnable alone: `rgc run trees/tasks/buttons.yaml` locates the board and presses blue.
+include: [localize.yaml]
 main: press_blue_alone
 trees:
   press_button:
@@ -11,15 +12,17 @@ trees:
         children:
           - GripperMove: {params: {width: 0.0}}
           - MoveToTaskPose: {params: {task: "${button}", height: 0.05}}
-          # onto the cap: the line ends in contact, so no integral pushes on through it; a few
-          # mm short is fine, the press goes on until it feels the cap
+          # down to 2 mm above the cap: the line ends in free space (the board's height is
+          # known by touch), so its integral may take out the few mm that the arm's friction
+          # leaves sideways (a press 2.6 mm off the cap's centre lands a pad on the bezel, the
+          # switch short of closing); the press goes on until it feels the cap
           - MoveLinear: {params: {axis: z, frame: board, distance: -0.05, speed: 0.08,
-                                  hold_integral: false, tolerance: 0.006}}
+                                  tolerance: 0.002}}
           - PressButton: {params: {force: "${force}", hold_s: 0.3, reached: 0.8}}
           - MoveLinear: {name: retreat, params: {axis: z, frame: board, distance: 0.05}}
   press_blue_alone:
     root:
       sequence:
         children:
-          - LocateBoard: {}
+          - subtree: {tree: localize}
           - subtree: {tree: press_button, params: {button: button_blue}}

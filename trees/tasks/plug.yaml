@@ -71,8 +71,9 @@ trees:
               - Insert:
                   name: insert
                   # on the port's rim, a light spiral in its plane, sized from the belief's
-                  # uncertainty, until the plug drops in; then the 14 N push over the latch
-                  params: {pcac: insert_plug, z_lim: 0.0165, t_lim: 3.0, search: spiral,
+                  # uncertainty, until the plug drops in; then the 14 N push over the latch,
+                  # 1 mm short of the seat (at 16.5 mm the latch was not over in 3 of 20)
+                  params: {pcac: insert_plug, z_lim: 0.018, t_lim: 3.0, search: spiral,
                            search_force: 3.0, search_pitch: 0.0015, search_speed: 0.005,
                            drop: 0.0015, timeout_s: 12.0}
   plug_alone:
