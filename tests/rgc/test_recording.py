@@ -54,6 +54,8 @@ def test_a_recorded_run_holds_robot_camera_wrench_gripper_and_tree(
     assert "/world/camera/rgb/sift_inliers" in entities
     assert "/wrench/estimated/z" in entities and "/wrench/desired/z" in entities
     assert {"/tree", "/state/gripper_width", "/log/judge", "/log/run"} <= entities
+    # the board belief after each update: the camera's, then the touch fit
+    assert "/world/board_estimate" in entities
 
 
 def test_shapes_are_named_after_their_bodies_never_by_geom_index(entities: set[str]) -> None:
@@ -66,7 +68,7 @@ def test_shapes_are_named_after_their_bodies_never_by_geom_index(entities: set[s
 
 def test_each_skill_logs_under_its_own_node_path(entities: set[str]) -> None:
     skills = {e for e in entities if e.startswith("/log/skills")}
-    assert "/log/skills/LocateBoard" in skills
+    assert r"/log/skills/localize/locate\ board" in skills  # rerun escapes the space
     assert "/log/skills/press_button/retreat" in skills  # the subtree's prefix is a level
     assert "/log/skills" not in skills
 
