@@ -8,7 +8,8 @@
 # The belief starts here after LocateBoard; every touch or observation narrows it.
 prior:
   xyz_mm: [3.0, 3.0, 2.0]
-  rpy_deg: [0.3, 0.3, 0.4]
+  rpy_deg: [1.0, 1.0, 0.5]       # the tilt is the camera's weakest: a noisy depth stream
+                                  # (--faults perception) leaves up to 2.3 deg
 
 # The closed fingers as a probe, from the hand's CAD (configs/robot.yaml hand.pad: 17.5 x 6 x
 # 22 mm pads whose centre is the TCP): the pads' lower edge beyond the TCP along the hand z,

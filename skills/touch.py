@@ -377,7 +377,9 @@ class RefineBoard(JointMotion):
             if c.contact_pose is not None:
                 obs = self._observe(c.contact_pose)
                 before = self._belief
-                distance = before.mahalanobis(obs)
+                # gated against the camera's prior, not the belief so far: a prior too sure
+                # of the tilt would make the touches that correct it look like outliers
+                distance = self._prior.mahalanobis(obs)
                 if distance > self.ctx.touch.gate:
                     self._outliers.append(self._touch.name)
                     self.event(
