@@ -229,6 +229,24 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.set_defaults(handler=_command("reference"))
 
+    p = sub.add_parser("robot", help="a real (or protocol-simulated) Franka: check, recover")
+    p.add_argument(
+        "action",
+        choices=["check", "recover"],
+        help="check: state, model, a "
+        "hold, the loop's rate; recover: clear a reflex (automatic error recovery)",
+    )
+    p.add_argument("host", metavar="HOST", help="the robot's address (FCI)")
+    p.add_argument(
+        "--realtime",
+        choices=["enforce", "ignore"],
+        default=None,
+        help="libfranka's real-time requirement (default: configs/franka.yaml, enforce; "
+        "ignore for franka-sim or a kernel without PREEMPT_RT)",
+    )
+    p.add_argument("--hold", type=float, default=None, metavar="S", help="check: hold for S s")
+    p.set_defaults(handler=_command("robot"))
+
     p = sub.add_parser("sim", help="render or view the simulated scene")
     p.add_argument("--seed", type=int, default=0)
     how = p.add_mutually_exclusive_group(required=True)
