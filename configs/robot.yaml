@@ -1,6 +1,9 @@
 # The Franka Emika Panda and its hand. SI units; angles in rad unless a key says _deg.
-# Joint position limits come from the URDF of example-robot-data (both MuJoCo and Pinocchio
-# load it); the dynamic limits below are Franka's datasheet values.
+# The model's joint position, velocity and torque limits come from its URDF (example-robot-data's
+# Panda, which MuJoCo loads too, or the one a real robot serves); velocity_limit and torque_limit
+# below repeat the Panda URDF's (a test checks that they agree) and the simulated actuators take
+# torque_limit from here. A URDF has no acceleration or jerk limits: those below are Franka's
+# datasheet values for the Panda.
 arm:
   home_q: [0.0, -0.785398, 0.0, -2.356194, 0.0, 1.570796, 0.785398]
   torque_limit: [87.0, 87.0, 87.0, 87.0, 12.0, 12.0, 12.0]          # Nm

@@ -1,25 +1,28 @@
-"""The Panda's kinematics and dynamics in Pinocchio, from the URDF that MuJoCo loads too.
+"""The arm's kinematics and dynamics in Pinocchio: the simulated Panda, or a robot's own model.
 
-The model keeps the hand's two finger joints (9 DoF), so gravity and inertia match the
-simulated and the real robot for any finger opening; every method takes the 7 arm joint
-positions (and the finger distance where it matters) and returns the arm's 7-DoF quantities.
-Jacobians are LOCAL_WORLD_ALIGNED: the velocity of the ``ee`` frame's origin and its angular
-velocity, both in the base frame.
+By default the model is the Panda of example-robot-data, from the URDF that MuJoCo loads too. It
+keeps the hand's two finger joints (9 DoF), so gravity and inertia match the simulated robot for
+any finger opening. Built from a ``RobotDescription`` (the URDF a Franka robot serves and its end
+effector, control.description), the model has the arm's 7 joints only, the end effector rigid on
+the flange. Every method takes the 7 arm joint positions (and the finger distance, used only
+where the model has fingers) and returns the arm's 7-DoF quantities. Jacobians are
+LOCAL_WORLD_ALIGNED: the velocity of the ``ee`` frame's origin and its angular velocity, both in
+the base frame.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
 from numpy.typing import NDArray
 
 from configs.assets import panda_description
+from control.description import EE_FRAME, N_ARM, RobotDescription, build_model
 from control.robot_config import ArmConfig, load_robot_config
 
-EE_FRAME = "panda_hand_tcp"
-N_ARM = 7
 Vec = NDArray[np.float64]
 Mat = NDArray[np.float64]
 
@@ -44,33 +47,68 @@ class Dynamics:
 
 
 class RobotModel:
-    """Pinocchio model of the Panda with Franka's limits (configs/robot.yaml)."""
+    """Pinocchio model of the arm with its limits.
 
-    def __init__(self, arm: ArmConfig | None = None) -> None:
+    Joint position, velocity and torque limits come from the model's URDF (its ``<limit>``
+    elements: ``lowerPositionLimit``/``upperPositionLimit``, ``velocityLimit``,
+    ``effortLimit``). A URDF has no field for acceleration and jerk: those, the home posture,
+    the armature and the torque rate limit come from ``arm`` (configs/robot.yaml). The Panda's
+    URDF carries the same velocity and torque limits as configs/robot.yaml.
+
+    Args:
+        arm: the arm's configured limits; None: configs/robot.yaml's.
+        description: the robot's own model (the URDF it serves and its end effector); None:
+            the Panda of example-robot-data with its hand and fingers.
+
+    Attributes:
+        description: the description the model was built from, None for the Panda.
+        urdf: the Panda's URDF file; None for a described robot.
+        n_fingers: the model's finger joints after the arm's 7 (2 for the Panda, else 0).
+        q_lower, q_upper: joint position limits, rad.
+        v_max: joint velocity limits, rad/s.
+        a_max, j_max: joint acceleration (rad/s^2) and jerk (rad/s^3) limits.
+        tau_max: joint torque limits, Nm.
+
+    Raises:
+        DescriptionError: the description makes no 7-joint arm with its flange.
+    """
+
+    def __init__(
+        self, arm: ArmConfig | None = None, description: RobotDescription | None = None
+    ) -> None:
         self.arm = arm or load_robot_config().arm
-        self.urdf = panda_description().urdf
-        self.model = pin.buildModelFromUrdf(str(self.urdf))
+        self.description = description
+        self.urdf: Path | None
+        if description is None:
+            self.urdf = panda_description().urdf
+            self.model = pin.buildModelFromUrdf(str(self.urdf))
+        else:
+            self.urdf = None
+            self.model = build_model(description)
+        self.n_fingers = self.model.nq - N_ARM
         self.model.armature[:N_ARM] = self.arm.armature
         self.data = self.model.createData()
         self.ee_frame = self.model.getFrameId(EE_FRAME)
         self.q_lower = self.model.lowerPositionLimit[:N_ARM].copy()
         self.q_upper = self.model.upperPositionLimit[:N_ARM].copy()
-        self.v_max = np.asarray(self.arm.velocity_limit)
+        self.v_max = self.model.velocityLimit[:N_ARM].copy()
         self.a_max = np.asarray(self.arm.acceleration_limit)
         self.j_max = np.asarray(self.arm.jerk_limit)
-        self.tau_max = np.asarray(self.arm.torque_limit)
+        self.tau_max = self.model.effortLimit[:N_ARM].copy()
         self.home_q = np.asarray(self.arm.home_q)
         self._q = pin.neutral(self.model)
         self._v = np.zeros(self.model.nv)
         self._T = np.eye(4)
 
     def load(self, q: Vec, width: float, dq: Vec | None = None) -> tuple[Vec, Vec]:
-        """Write the arm state into the model's full (9-DoF) configuration and velocity.
+        """Write the arm state into the model's full configuration and velocity (the fingers at
+        ``width`` m apart, where the model has them).
 
         Returns the model's own q and v arrays (reused: read them, do not keep them).
         """
         self._q[:N_ARM] = q
-        self._q[N_ARM:] = 0.5 * width
+        if self.n_fingers:
+            self._q[N_ARM:] = 0.5 * width
         if dq is not None:
             self._v[:N_ARM] = dq
         return self._q, self._v

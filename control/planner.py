@@ -7,6 +7,13 @@ part is built once per model and set of attached shapes; a checker (one per boar
 world state) only adds the obstacles. The path is simplified by OMPL and time-parametrised by
 Ruckig (control.trajectory). OMPL's console output is silenced unless ``verbose``; its random
 generator is seeded for repeatable plans.
+
+A described robot (``RobotModel(description=...)``, the URDF a Franka robot serves) names
+meshes that the client does not have. Its geometry is the Panda's of example-robot-data, which
+shares the arm's Denavit-Hartenberg frames: each arm link's shapes on the described model's
+link of the same name without the ``panda_`` prefix, the hand and its fingers (fully open) fixed
+on the flange as the Panda's hand is on its own, and the Panda's self-collision pairs (after the
+SRDF's removals) between the same shapes.
 """
 
 from __future__ import annotations
@@ -15,6 +22,7 @@ import time
 import weakref
 from collections.abc import Iterable
 from dataclasses import dataclass
+from functools import cache
 
 import coal
 import numpy as np
@@ -24,8 +32,9 @@ from ompl import base as ob
 from ompl import geometric as og
 from ompl import util as ou
 
-from configs.assets import panda_description
+from configs.assets import PandaDescription, panda_description
 from configs.errors import InputError
+from control.description import DescriptionError
 from control.environment import EnvironmentConfig, ShapeConfig, attached_shapes, obstacle_poses
 from control.model import N_ARM, RobotModel
 from control.motion_config import PlannerParams, TrajectoryParams
@@ -82,18 +91,94 @@ _ROBOT_GEOMETRY: weakref.WeakKeyDictionary[
 ] = weakref.WeakKeyDictionary()
 
 
+def _panda_collision_model(m: pin.Model, panda: PandaDescription) -> pin.GeometryModel:
+    """The Panda URDF's collision geometry on model ``m``, its meshes as convex hulls."""
+    share = panda.root.parents[2]  # where package://example-robot-data/... resolves
+    gm = pin.buildGeomFromUrdf(m, str(panda.urdf), pin.COLLISION, package_dirs=[str(share)])
+    for g in gm.geometryObjects:
+        if isinstance(g.geometry, coal.BVHModelBase):
+            g.geometry.buildConvexRepresentation(False)
+            g.geometry = g.geometry.convex
+    return gm
+
+
+#: the Panda's arm links, whose shapes go on a described model's links of the same name less
+#: the prefix; every other shape of the Panda (the hand, the fingers) rides on the flange
+PANDA_ARM_LINKS = tuple(f"panda_link{i}" for i in range(8))
+PANDA_FLANGE = "panda_link8"
+
+
+@cache
+def _panda_reference() -> tuple[pin.Model, pin.GeometryModel]:
+    """The Panda's model and collision geometry with its self-collision pairs (all but the
+    SRDF's disabled ones), the source of a described robot's geometry; built once."""
+    panda = panda_description()
+    m = pin.buildModelFromUrdf(str(panda.urdf))
+    gm = _panda_collision_model(m, panda)
+    gm.addAllCollisionPairs()
+    pin.removeCollisionPairs(m, gm, str(panda.srdf))
+    return m, gm
+
+
+def _frame(m: pin.Model, name: str) -> int:
+    if not m.existFrame(name):
+        links = [f.name for f in m.frames if f.type == pin.BODY]
+        raise DescriptionError(
+            f"the robot's model has no link '{name}' for the Panda's collision shapes. "
+            f"Available links: {links}"
+        )
+    return m.getFrameId(name)
+
+
+def _described_geometry(model: RobotModel) -> pin.GeometryModel:
+    """The Panda's collision shapes and self-collision pairs on a described robot's frames."""
+    description = model.description
+    assert description is not None
+    panda, panda_gm = _panda_reference()
+    panda_data = panda.createData()
+    q_open = pin.neutral(panda)
+    q_open[N_ARM:] = panda.upperPositionLimit[N_ARM:]  # the fingers fully open
+    pin.framesForwardKinematics(panda, panda_data, q_open)
+    base_T_panda_flange = panda_data.oMf[panda.getFrameId(PANDA_FLANGE)]
+    m = model.model
+    flange = _frame(m, description.flange_frame)
+    gm = pin.GeometryModel()
+    index: dict[int, int] = {}  # Panda geometry -> described geometry
+    for k, g in enumerate(panda_gm.geometryObjects):
+        link = panda.frames[g.parentFrame]
+        if link.name in PANDA_ARM_LINKS:
+            frame = _frame(m, link.name.removeprefix("panda_"))
+            link_T_g = link.placement.actInv(g.placement)
+        elif description.hand_geometry:
+            frame = flange
+            link_T_g = base_T_panda_flange.actInv(panda_data.oMi[g.parentJoint] * g.placement)
+        else:
+            continue
+        f = m.frames[frame]
+        index[k] = gm.addGeometryObject(
+            pin.GeometryObject(
+                g.name.removeprefix("panda_"),
+                f.parentJoint,
+                frame,
+                f.placement * link_T_g,
+                g.geometry,
+            )
+        )
+    for p in panda_gm.collisionPairs:
+        if p.first in index and p.second in index:
+            gm.addCollisionPair(pin.CollisionPair(index[p.first], index[p.second]))
+    return gm
+
+
 def _urdf_geometry(model: RobotModel) -> pin.GeometryModel:
+    """The robot's own collision geometry: the Panda URDF's, or for a described robot the
+    Panda's on its frames with their self-collision pairs."""
     gm = _URDF_GEOMETRY.get(model)
     if gm is None:
-        panda = panda_description()
-        share = panda.root.parents[2]  # where package://example-robot-data/... resolves
-        gm = pin.buildGeomFromUrdf(
-            model.model, str(panda.urdf), pin.COLLISION, package_dirs=[str(share)]
-        )
-        for g in gm.geometryObjects:
-            if isinstance(g.geometry, coal.BVHModelBase):
-                g.geometry.buildConvexRepresentation(False)
-                g.geometry = g.geometry.convex
+        if model.description is None:
+            gm = _panda_collision_model(model.model, panda_description())
+        else:
+            gm = _described_geometry(model)
         _URDF_GEOMETRY[model] = gm
     return gm
 
@@ -103,20 +188,35 @@ def robot_geometry(model: RobotModel, attached: tuple[ShapeConfig, ...]) -> pin.
     its self-collision pairs (all but the SRDF's disabled ones and an attached shape with its
     own link or the hand), built once per model and attached set.
 
+    For a described robot the geometry and the pairs are the Panda's (``_described_geometry``);
+    an attached shape is paired, as on the Panda, with every shape on another joint but the
+    hand's.
+
     The model returned is shared: copy it (``.copy()``) before adding anything.
 
     Raises:
         InputError: an attached shape names a link the model lacks.
+        DescriptionError: a described model lacks a link that the Panda's shapes go on.
     """
     per_model = _ROBOT_GEOMETRY.setdefault(model, {})
     gm = per_model.get(attached)
     if gm is None:
         m = model.model
         gm = _urdf_geometry(model).copy()
+        n_robot = gm.ngeoms
         for shape in attached:
             _add_attached(gm, m, shape)
-        gm.addAllCollisionPairs()
-        pin.removeCollisionPairs(m, gm, str(panda_description().srdf))
+        if model.description is None:
+            gm.addAllCollisionPairs()
+            pin.removeCollisionPairs(m, gm, str(panda_description().srdf))
+        else:
+            # the robot's pairs came with its geometry; an attached shape's, as
+            # addAllCollisionPairs makes them: with every shape on another joint
+            objects = gm.geometryObjects
+            for a in range(n_robot, gm.ngeoms):
+                for b in range(a):
+                    if objects[a].parentJoint != objects[b].parentJoint:
+                        gm.addCollisionPair(pin.CollisionPair(b, a))
         _attached_pairs_fixup(gm, attached)
         per_model[attached] = gm
     return gm
@@ -174,7 +274,8 @@ class CollisionChecker:
     def in_collision(self, q: Vec, width: float = 0.08) -> bool:
         self.checks += 1
         self._q[:N_ARM] = q
-        self._q[N_ARM:] = 0.5 * width
+        if self.model.n_fingers:  # a described robot's hand is fixed, its fingers fully open
+            self._q[N_ARM:] = 0.5 * width
         return bool(
             pin.computeCollisions(
                 self.model.model, self._data, self.geom_model, self.geom_data, self._q, True
