@@ -1,0 +1,102 @@
+"""The test cell without a robot: franka-sim (the libfranka protocol on MuJoCo) on 127.0.0.1.
+
+The hardware tests are marked ``hardware`` and left out of the default ``pytest`` (they need
+the extra ``rgc[franka]`` and franka-sim's own virtual environment, which
+``tools/franka-sim/setup.sh`` creates); run them with ``pytest -m hardware tests/hardware``.
+franka-sim's ports are fixed (robot 1337, gripper 1338), so one server runs at a time: each
+test module that needs one starts its own with the flags it needs and stops it after.
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import socket
+import subprocess
+import time
+from collections.abc import Callable, Iterator
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+SERVE = ROOT / "tools" / "franka-sim" / "serve.sh"
+SETUP = ROOT / "tools" / "franka-sim" / "setup.sh"
+HOST = "127.0.0.1"
+
+
+def pytest_ignore_collect(collection_path: Path, config: pytest.Config) -> bool | None:
+    """Without ``-m hardware`` these modules are not even imported: the default install has
+    neither pylibfranka nor pyrealsense2."""
+    expr = config.getoption("markexpr") or ""
+    selected = "hardware" in expr and "not hardware" not in expr
+    if collection_path.suffix == ".py" and collection_path.name.startswith("test_"):
+        return None if selected else True
+    return None
+
+
+def _port_open(port: int) -> bool:
+    with socket.socket() as s:
+        s.settimeout(0.2)
+        return s.connect_ex((HOST, port)) == 0
+
+
+class FrankaSim:
+    """A running franka-sim; ``log`` holds its output."""
+
+    def __init__(self, process: subprocess.Popen[bytes], log: Path) -> None:
+        self.process = process
+        self.log = log
+        self.host = HOST
+
+    def text(self) -> str:
+        return self.log.read_text(errors="replace")
+
+
+def start_franka_sim(log: Path, *args: str, timeout: float = 90.0) -> FrankaSim:
+    """Start franka-sim with ``args`` and wait until its simulation loop runs."""
+    if _port_open(1337):
+        pytest.fail("port 1337 is taken: another franka-sim (or robot server) runs here")
+    subprocess.run([str(SETUP)], check=True, capture_output=True)
+    out = log.open("wb")
+    process = subprocess.Popen(
+        [str(SERVE), *args], stdout=out, stderr=subprocess.STDOUT, start_new_session=True
+    )
+    sim = FrankaSim(process, log)
+    deadline = time.monotonic() + timeout
+    while "simulation loop" not in sim.text():
+        if process.poll() is not None or time.monotonic() > deadline:
+            stop_franka_sim(sim)
+            pytest.fail(f"franka-sim did not start: {sim.text()[-2000:]}")
+        time.sleep(0.2)
+    return sim
+
+
+def stop_franka_sim(sim: FrankaSim) -> None:
+    if sim.process.poll() is None:
+        os.killpg(sim.process.pid, signal.SIGINT)
+        try:
+            sim.process.wait(timeout=20)
+        except subprocess.TimeoutExpired:
+            os.killpg(sim.process.pid, signal.SIGKILL)
+            sim.process.wait()
+    deadline = time.monotonic() + 10
+    while _port_open(1337) and time.monotonic() < deadline:
+        time.sleep(0.1)
+
+
+@pytest.fixture(scope="module")
+def franka_sim_factory(
+    tmp_path_factory: pytest.TempPathFactory,
+) -> Iterator[Callable[..., FrankaSim]]:
+    """Start one franka-sim for this module (with the module's flags); stopped after it."""
+    started: list[FrankaSim] = []
+
+    def start(*args: str) -> FrankaSim:
+        log = tmp_path_factory.mktemp("franka-sim") / "server.log"
+        started.append(start_franka_sim(log, *args))
+        return started[-1]
+
+    yield start
+    for sim in started:
+        stop_franka_sim(sim)

@@ -1,0 +1,181 @@
+"""The real client code against franka-sim: state, model, a joint motion, a PCAC hold, the
+gripper, and ``rgc robot check``."""
+
+from __future__ import annotations
+
+import dataclasses
+import subprocess
+import sys
+import time
+from collections.abc import Iterator
+
+import numpy as np
+import pytest
+
+from control.executor import move_to_joints
+from control.joint_impedance import JointImpedance
+from control.motion_config import load_motion_config
+from control.pcac import Pcac
+from control.pcac_config import load_pcac_config
+from hardware.franka_config import load_franka_config
+from hardware.franka_gripper import FrankaGripper
+from hardware.franka_robot import FrankaRobot
+from hardware.torque_guard import RobotFault
+
+pytestmark = pytest.mark.hardware
+
+OBJECT_WIDTH = 0.03  # m: franka-sim's virtual object between the fingers
+
+
+@pytest.fixture(scope="module")
+def sim(franka_sim_factory):
+    return franka_sim_factory("--gripper-object-width", str(OBJECT_WIDTH))
+
+
+@pytest.fixture
+def robot(sim) -> Iterator[FrankaRobot]:
+    config = dataclasses.replace(load_franka_config(), realtime="ignore")
+    r = FrankaRobot(sim.host, config)
+    yield r
+    r.set_controller(None)
+    r.close()
+
+
+def test_state_and_the_model_come_from_the_robot(robot) -> None:
+    state = robot.state()
+    assert state.q.shape == (7,) and np.all(np.isfinite(state.q))
+    # the FR3's own limits, from the URDF it served (a Panda's joint 4 ends at -0.0698 rad
+    # and its joint 6 at 3.7525 rad; the FR3's at -0.1458 and 4.5205)
+    assert robot.model.model.nq == 7
+    assert robot.model.q_upper[3] == pytest.approx(-0.1458)
+    assert robot.model.q_upper[5] == pytest.approx(4.5205)
+    assert robot.model.v_max[5] == pytest.approx(4.18)
+    # franka-sim cancels gravity in its physics and serves no gravity vector
+    assert robot.gravity_source == "model"
+    # under a controller the state comes at 1 kHz and step() waits for the robot's clock
+    check = load_franka_config().check
+    robot.set_controller(
+        JointImpedance(robot.model, state.q, np.array(check.stiffness), np.array(check.damping))
+    )
+    robot.step(0.01)
+    t0 = robot.state().t
+    robot.step(0.05)
+    assert robot.state().t == pytest.approx(t0 + 0.05, abs=0.003)
+
+
+def test_a_joint_motion_reaches_its_goal(robot) -> None:
+    q0 = robot.state().q.copy()
+    goal = q0 + np.array([0.3, -0.2, 0.2, 0.3, 0.2, -0.2, 0.4])
+    motion = load_motion_config()
+    move_to_joints(robot, robot.model, goal, motion)
+    robot.step(0.3)
+    assert np.abs(robot.state().q - goal).max() < 0.01
+    report = robot.loop_report()
+    assert report is not None and report.cycles > 500
+    move_to_joints(robot, robot.model, q0, motion)
+    assert robot.fault is None
+
+
+def test_a_pcac_hold_keeps_the_hand_still(robot) -> None:
+    model = robot.model
+    state = robot.state()
+    T0 = model.fk(state.q, state.gripper_width)
+    robot.set_controller(Pcac(model, load_pcac_config()["hold"]))
+    for _ in range(150):  # 1.5 s
+        robot.step(0.01)
+    s = robot.state()
+    T = model.fk(s.q, s.gripper_width)
+    assert np.linalg.norm(T[:3, 3] - T0[:3, 3]) < 1e-3
+    assert np.abs(s.dq).max() < 0.01
+    assert robot.fault is None
+
+
+def test_the_gripper_moves_and_grasps(sim) -> None:
+    gripper = FrankaGripper(sim.host)
+    try:
+        gripper.move(0.05, 0.1)
+        assert gripper.state().busy  # the command is under way at once
+        _wait(gripper)
+        assert gripper.width() == pytest.approx(0.05, abs=1e-3) and gripper.state().last_ok
+        gripper.grasp(OBJECT_WIDTH, force=20.0)
+        _wait(gripper)
+        s = gripper.state()
+        assert s.last_ok and s.is_grasped and s.width == pytest.approx(OBJECT_WIDTH, abs=1e-3)
+        gripper.grasp(0.01, force=20.0)  # nothing of 1 cm there: the grasp fails
+        _wait(gripper)
+        assert not gripper.state().last_ok and not gripper.state().is_grasped
+        gripper.move(0.08, 0.1)
+        _wait(gripper)
+    finally:
+        gripper.close()
+
+
+def _wait(gripper: FrankaGripper, timeout: float = 5.0) -> None:
+    deadline = time.monotonic() + timeout
+    while gripper.state().busy:
+        assert time.monotonic() < deadline, "the gripper's command did not end"
+        time.sleep(0.01)
+    time.sleep(0.05)  # the state stream catches up
+
+
+def test_rgc_robot_check_reports_the_loop(sim) -> None:
+    done = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "rgc.cli",
+            "robot",
+            "check",
+            sim.host,
+            "--realtime",
+            "ignore",
+            "--hold",
+            "1.5",
+        ],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert done.returncode == 0, done.stderr
+    assert "cycles at" in done.stdout and "Hz" in done.stdout
+    assert "errors: none" in done.stdout
+
+
+def test_a_robot_that_is_not_there_is_one_line(tmp_path) -> None:
+    done = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "rgc.cli",
+            "robot",
+            "check",
+            "no-such-robot.invalid",
+            "--realtime",
+            "ignore",
+        ],
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
+    assert done.returncode != 0
+    assert "Traceback" not in done.stderr
+    lines = done.stderr.strip().splitlines()
+    assert len(lines) == 1 and "no-such-robot.invalid" in lines[0]
+
+
+def test_the_guard_stops_a_command_beyond_the_torque_limit(robot) -> None:
+    class Push:  # a controller that asks for more than joint 7 may take
+        def compute(self, state):
+            tau = robot.model.gravity(state.q, state.gripper_width)
+            tau[6] = 30.0
+            return tau
+
+    robot.set_controller(Push())
+    with pytest.raises(RobotFault, match="joint 7: commanded torque"):
+        for _ in range(100):
+            robot.step(0.01)
+    assert robot.fault is not None  # held until an explicit recovery
+    with pytest.raises(RobotFault):
+        robot.step(0.01)
+    robot.recover()
+    assert robot.fault is None
