@@ -76,6 +76,8 @@ class FrankaGripper:
             self._wake.notify_all()
         self._worker.join(timeout=2.0)
         self._reader.join(timeout=2.0)
+        if not self._reader.is_alive():
+            self._gripper = None  # disconnect now (the hand serves one client at a time)
 
     def _submit(self, job: Callable[[], bool]) -> None:
         with self._lock:

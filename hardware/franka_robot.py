@@ -202,6 +202,9 @@ class FrankaRobot:
             self._lock.notify_all()
         self._thread.join(timeout=2.0)
         sys.setswitchinterval(self._previous_switch)
+        # disconnect now, not when the garbage is collected: a robot serves one client at a
+        # time, and the next connection (a new run, franka-sim's next test) waits for this one
+        self._robot = self._franka_model = None
 
     # --- the loop thread ----------------------------------------------------------------
 

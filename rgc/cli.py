@@ -130,6 +130,22 @@ def build_parser() -> argparse.ArgumentParser:
     rec.add_argument("--rrd", metavar="FILE.rrd", help="save a rerun recording")
     rec.add_argument("--spawn", action="store_true", help="open the rerun viewer live")
     p.add_argument("--quiet", action="store_true", help="no live tree in the terminal")
+    real = p.add_argument_group(
+        "a real robot (extra rgc[franka]; README: Running on a real Franka)"
+    )
+    real.add_argument(
+        "--robot", metavar="HOST", help="run on the Franka at HOST, not in simulation"
+    )
+    cam = real.add_mutually_exclusive_group()
+    cam.add_argument("--camera", metavar="SERIAL", help="the wrist RealSense's serial number")
+    cam.add_argument("--camera-file", metavar="FILE.db3", help="a RealSense recording instead")
+    real.add_argument("--yes", action="store_true", help="do not ask before the arm moves")
+    real.add_argument(
+        "--realtime",
+        choices=["enforce", "ignore"],
+        default=None,
+        help="libfranka's real-time requirement (default: configs/franka.yaml)",
+    )
     p.set_defaults(handler=_command("run"))
 
     p = sub.add_parser("bench", help="many seeded runs: the paper's Tables I and II")

@@ -11,6 +11,7 @@ import dataclasses
 import sys
 import time
 import traceback
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, TextIO
@@ -19,6 +20,7 @@ import numpy as np
 import py_trees
 from py_trees.common import Status
 
+from configs.errors import RgcError
 from rgc.backend import Cell, SimCell
 from rgc.listener import BoardBelief, ComputeLog, EventLog, RunListener
 from rgc.provenance import source_commit
@@ -49,6 +51,8 @@ class RunOptions:
             from the fault profile ``profile``; None: the cell exactly as configs/ ship it
             (its camera unit and calibration, nothing drawn: ``rgc run`` draws ``real``).
         profile: the name of that fault profile, for the report.
+        cell: makes the cell to run in (a real robot's: ``rgc.hardware_cell``); None: the
+            simulated cell of ``seed`` and ``faults``.
     """
 
     seed: int = 0
@@ -58,15 +62,17 @@ class RunOptions:
     listeners: list[RunListener] = field(default_factory=list)
     faults: Faults | None = None
     profile: str = "shipped"
+    cell: Callable[[], Cell] | None = None
 
 
 def run_tree(tree_path: str | Path, options: RunOptions) -> RunReport:
-    """Run the tree in a new simulated cell of ``options.seed``; returns the run report."""
+    """Run the tree in a new cell: ``options.cell()`` (a real robot's) or else the simulated
+    cell of ``options.seed``; returns the run report."""
     wall0 = time.perf_counter()
     tree_path = Path(tree_path)
     spec = parse_tree_file(tree_path)  # YAML or BehaviorTree.CPP XML: one front end
     py_trees.blackboard.Blackboard.clear()  # py_trees' blackboard is global: a fresh run
-    cell = SimCell(options.seed, options.faults)
+    cell = options.cell() if options.cell is not None else SimCell(options.seed, options.faults)
     try:
         return _run(cell, tree_path, spec, options, wall0)
     finally:
@@ -82,6 +88,7 @@ def _run(
     hooks.add(compute)
     for listener in options.listeners:
         hooks.add(listener)
+    model = getattr(cell.robot, "model", None)  # a real robot's, from its URDF
     ctx = SkillContext(
         robot=cell.robot,
         gripper=cell.gripper,
@@ -89,6 +96,7 @@ def _run(
         localizer=cell.localizer,
         overhead=cell.overhead,
         hooks=hooks,
+        **({} if model is None else {"model": model}),
     )
     root = build_node(spec.root, ctx)
     for listener in options.listeners:
@@ -96,7 +104,15 @@ def _run(
     failure: Failure | None = None
     status = Status.RUNNING
     while True:
-        cell.robot.step(TICK_S)
+        try:
+            cell.robot.step(TICK_S)
+        except RgcError as exc:  # the robot stopped: a reflex, a guard's limit, a lost link
+            where = _running_leaf(root)
+            root.stop(Status.INVALID)
+            failure = Failure(where, f"robot: {exc}")
+            hooks.event(cell.time, where, f"robot stopped: {exc}")
+            status = Status.FAILURE
+            break
         try:
             root.tick_once()
         except Exception as exc:  # a bug in a skill: record it, stop the run

@@ -59,8 +59,8 @@ def test_state_and_the_model_come_from_the_robot(robot) -> None:
     )
     robot.step(0.01)
     t0 = robot.state().t
-    robot.step(0.05)
-    assert robot.state().t == pytest.approx(t0 + 0.05, abs=0.003)
+    robot.step(0.05)  # on the tree's schedule: up to one tick less if the last one ran late
+    assert t0 + 0.039 <= robot.state().t <= t0 + 0.053
 
 
 def test_a_joint_motion_reaches_its_goal(robot) -> None:

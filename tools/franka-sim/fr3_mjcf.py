@@ -26,7 +26,7 @@ import numpy as np
 
 #: capsule radius of link0..link7, m (enveloping the FR3's castings, a little inside)
 RADII = (0.07, 0.065, 0.065, 0.06, 0.06, 0.06, 0.05, 0.045)
-ARMATURE = 0.1  # kg m^2, reflected rotor inertia (Menagerie's FR3: 0.1 for every joint)
+ARMATURE = 0.1  # kg m^2, reflected rotor inertia (as the Menagerie Panda's joints)
 DAMPING = 1.0  # N m s/rad
 
 
