@@ -37,12 +37,15 @@ def run(args: argparse.Namespace) -> int:
 def _recover(host: str, config: FrankaConfig) -> int:
     import pylibfranka as pf
 
-    robot = pf.Robot(host, _realtime(config))
-    state = robot.read_once()
+    try:
+        robot = pf.Robot(host, _realtime(config))
+        state = robot.read_once()
+    except (pf.NetworkException, pf.RealtimeException) as exc:
+        raise RobotFault(f"robot {host}: {exc}") from None
     print(f"robot {host}: mode {state.robot_mode.name}, errors {state.current_errors}")
     try:
         robot.automatic_error_recovery()
-    except pf.CommandException as exc:
+    except (pf.CommandException, pf.NetworkException) as exc:
         raise RobotFault(f"robot {host}: error recovery failed: {exc}") from None
     state = robot.read_once()
     print(f"recovered: mode {state.robot_mode.name}, errors {state.current_errors}")
