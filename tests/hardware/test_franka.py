@@ -12,7 +12,7 @@ from collections.abc import Iterator
 import numpy as np
 import pytest
 
-from control.executor import move_to_joints
+from control.executor import move_to_joints, move_to_pose
 from control.joint_impedance import JointImpedance
 from control.motion_config import load_motion_config
 from control.pcac import Pcac
@@ -179,3 +179,88 @@ def test_the_guard_stops_a_command_beyond_the_torque_limit(robot) -> None:
         robot.step(0.01)
     robot.recover()
     assert robot.fault is None
+
+
+LOCATE_TREE = """\
+main: locate
+trees:
+  locate:
+    root:
+      sequence:
+        name: locate
+        children:
+          - LocateBoard: {name: locate board}
+          - GripperMove: {name: close fingers, params: {width: 0.0}}
+"""
+
+
+def test_rgc_run_on_the_robot_locates_the_board_in_a_recording(sim, tmp_path) -> None:
+    import json
+
+    from control.model import RobotModel
+    from hardware.realsense_recorder import write_recording
+    from perception.detector_config import load_detector_config
+    from perception.hand_eye_config import load_hand_eye
+    from perception.localizer import CalibratedBoardDetector
+    from rgc.backend import SimCell
+
+    # the camera: the simulated overhead view of seed 3's board (the ideal cell), recorded
+    cell = SimCell(3)
+    try:
+        move_to_pose(cell.robot, RobotModel(), cell.overhead, load_motion_config())
+        frame = cell.camera.capture()
+    finally:
+        cell.close()
+    # located as the hardware cell does: with the intrinsics the camera reports
+    localizer = CalibratedBoardDetector.from_configs(
+        load_detector_config(), load_hand_eye().ee_T_cam.T, calibrated_camera=False
+    )
+    direct = localizer.locate(frame).base_T_board
+    frames = [dataclasses.replace(frame, t=frame.t + 0.1 * k) for k in range(20)]
+    write_recording(tmp_path / "overhead.db3", frames)
+    tree = tmp_path / "locate.yaml"
+    tree.write_text(LOCATE_TREE)
+    report = tmp_path / "report.json"
+    done = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "rgc.cli",
+            "run",
+            str(tree),
+            "--robot",
+            sim.host,
+            "--camera-file",
+            str(tmp_path / "overhead.db3"),
+            "--yes",
+            "--realtime",
+            "ignore",
+            "--quiet",
+            "--report",
+            str(report),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert done.returncode == 0, done.stdout[-3000:] + done.stderr
+    result = json.loads(report.read_text())
+    assert result["status"] == "SUCCESS" and result["profile"]["name"] == "hardware"
+    assert result["board"]["true_pose"] is None  # a real cell knows no truth
+    # the estimate is the recorded view placed at the FR3's own hand pose (where it still is)
+    robot = FrankaRobot(sim.host, dataclasses.replace(load_franka_config(), realtime="ignore"))
+    try:
+        s = robot.state()
+        base_T_ee = robot.model.fk(s.q, s.gripper_width)
+    finally:
+        robot.close()
+    expected = base_T_ee @ np.linalg.inv(frame.base_T_ee) @ direct
+    xyz = np.array(result["board"]["estimated_pose"]["xyz"])
+    assert np.linalg.norm(xyz - expected[:3, 3]) < 1e-3
+    # and that pose is the overhead view's, as the simulated Panda's was
+    assert np.linalg.norm(base_T_ee[:3, 3] - frame.base_T_ee[:3, 3]) < 3e-3
+    gripper = FrankaGripper(sim.host)
+    try:
+        assert gripper.width() < 0.035  # closed onto franka-sim's virtual 3 cm object
+    finally:
+        gripper.close()

@@ -6,7 +6,10 @@ aborts the motion), for this module alone; a noisy machine could trip it by chan
 long run, this test trips it on purpose within a second. The provocation: a soft joint
 impedance whose set point lies beyond joint 7's upper limit. Our guard checks the joint's
 velocity against its fixed limit; the robot's limit shrinks near the joint's end (its
-position-based velocity limit), so the robot's reflex comes first, and names the joint.
+position-based velocity limit), so the robot's reflex comes first, and names the joint. On a
+busy machine a late packet can make the robot judge a torque step first
+(``controller_torque_discontinuity``, seen once in CI on the same joint): either is the robot's
+reflex, which is what this test is about.
 """
 
 from __future__ import annotations
@@ -44,9 +47,8 @@ def test_a_reflex_stops_the_run_names_the_joint_and_waits_for_recovery(sim) -> N
         with pytest.raises(RobotFault) as caught:
             for _ in range(1000):  # 10 s at most; it trips in about 1.5 s
                 robot.step(0.01)
-        assert "robot reflex" in str(caught.value) and "(joint 7)" in str(caught.value)
-        assert "velocity" in str(caught.value)
-        assert robot.state().q[6] > q0[6] + 1.0  # it did travel towards the limit
+        reason = str(caught.value)
+        assert reason.startswith("robot reflex: ") and "(joint 7)" in reason, reason
         # nothing recovers by itself: the fault stays until asked
         robot.set_controller(JointImpedance(robot.model, q0, stiffness, damping))
         with pytest.raises(RobotFault):
