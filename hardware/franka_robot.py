@@ -129,6 +129,7 @@ class FrankaRobot:
         self._fault: str | None = None
         self._closing = False
         self._mark = self._state.t
+        self._wake_at = 0.0
         self._previous_switch = sys.getswitchinterval()
         sys.setswitchinterval(config.switch_interval)
         self._thread = threading.Thread(target=self._serve, name="franka-1kHz", daemon=True)
@@ -153,6 +154,7 @@ class FrankaRobot:
         target = self._mark + dt
         deadline = time.perf_counter() + dt + self.config.guard.state_timeout
         with self._lock:
+            self._wake_at = target - 5e-4  # the loop wakes this thread then, not every cycle
             while self._fault is None and self._state.t < target - 5e-4:
                 woke = self._lock.wait(timeout=max(deadline - time.perf_counter(), 0.0))
                 if not woke and self._state.t < target - 5e-4:
@@ -243,10 +245,14 @@ class FrankaRobot:
                 if self._closing:
                     return
                 active = self._controller is not None and self._fault is None
-            if active:
-                self._control()
-            else:
-                self._idle_read()
+            try:
+                if active:
+                    self._control()
+                else:
+                    self._idle_read()
+            except Exception as exc:  # a bug here must stop the run, not the thread silently
+                self._publish(self._state, f"the control loop failed: {type(exc).__name__}: {exc}")
+                time.sleep(0.01)
 
     def _idle_read(self) -> None:
         pf = _franka()
@@ -281,7 +287,8 @@ class FrankaRobot:
                 with self._lock:
                     self._state = state
                     controller = None if self._closing else self._controller
-                    self._lock.notify_all()
+                    if state.t >= self._wake_at:
+                        self._lock.notify_all()
                 if controller is None:
                     self._finish(handle, pf)
                     return
