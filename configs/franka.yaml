@@ -11,6 +11,15 @@ realtime: enforce
 # worst period, 0.5 ms 886 Hz and 3.6 ms, 0.1 ms 940 Hz and 2.2 ms.
 switch_interval: 0.0002     # s
 
+# With `realtime: enforce` the 1 kHz loop's thread runs under SCHED_FIFO at this priority
+# (1-99; 0: the normal scheduler), as libfranka's own control loop does: the tree's computing
+# threads (the main thread, OpenCV's) then cannot keep it off a core, and it takes the GIL
+# the moment the tree lets go of it. It needs the rtprio limit (README: Running on a real
+# Franka); a refusal stops the robot with the reason. With `ignore` the loop keeps the normal
+# scheduler: beside franka-sim on the same 2 cores a FIFO loop starved the simulated robot
+# (a localize run: 337 Hz and a velocity stop, against 927 Hz at normal priority).
+loop_priority: 80
+
 # The robot's collision reflexes (libfranka set_collision_behavior): torque thresholds per
 # joint and force/torque thresholds of the end effector, lower (contact flagged) and upper
 # (reflex). Franka's example values for contact-rich work, raised for insertion.

@@ -5,10 +5,18 @@ Jlog6), from several seeds: the current configuration, the home posture, then ra
 drawn with a seeded generator (more of them, up to ``extra_seeds``, while none converged).
 Every converged solution is kept and the one nearest the current configuration wins. A goal
 that no seed reaches fails with a reason that says how far off the best attempt stayed.
+
+The iteration measures its errors in plain Python (``math.hypot``), not with
+``np.linalg.norm``: numpy computes a norm with BLAS and lets go of the GIL for it, and a thread
+that lets go of the GIL and takes it back every few microseconds starves a thread that waits
+for it (CPython gives the lock to a waiter only when no switch happened during its wait). A
+1 kHz control thread beside an IK solve got the GIL 10-60 times per second that way
+(benchmarks/franka_loop.py, tests/control/test_gil_share.py).
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -46,30 +54,24 @@ def _solve_from(
     q[:N_ARM] = q_seed
     q[N_ARM:] = 0.04
     lam = p.damping
-    err = np.zeros(6)
+    eye6 = np.eye(6)
+    e_pos = e_rot = math.inf
     for it in range(1, p.max_iterations + 1):
         pin.framesForwardKinematics(m, d, q)
         iMd = d.oMf[fid].actInv(goal)
         err = pin.log6(iMd).vector
-        if np.linalg.norm(err[:3]) < p.position_tolerance and (
-            np.linalg.norm(err[3:]) < p.rotation_tolerance
-        ):
-            return IkSolution(
-                q[:N_ARM].copy(), float(np.linalg.norm(err[:3])), float(np.linalg.norm(err[3:])), it
-            )
+        x, y, z, rx, ry, rz = err.tolist()
+        e_pos, e_rot = math.hypot(x, y, z), math.hypot(rx, ry, rz)
+        if e_pos < p.position_tolerance and e_rot < p.rotation_tolerance:
+            return IkSolution(q[:N_ARM].copy(), e_pos, e_rot, it)
         J = pin.computeFrameJacobian(m, d, q, fid, pin.LOCAL)[:, :N_ARM]
         J = -pin.Jlog6(iMd.inverse()) @ J
         # Levenberg-Marquardt-like damping grows with the error (robust far from the goal).
-        A = J @ J.T + (lam + 1e-3 * float(err @ err)) * np.eye(6)
+        A = J @ J.T + (lam + 1e-3 * float(err @ err)) * eye6
         dq = -J.T @ np.linalg.solve(A, err)
-        step = min(1.0, 0.5 / max(np.max(np.abs(dq)), 1e-12))  # at most 0.5 rad per step
+        step = min(1.0, 0.5 / max(float(np.abs(dq).max()), 1e-12))  # at most 0.5 rad per step
         q[:N_ARM] = np.clip(q[:N_ARM] + step * dq, lo, hi)
-    return IkSolution(
-        q[:N_ARM].copy(),
-        float(np.linalg.norm(err[:3])),
-        float(np.linalg.norm(err[3:])),
-        p.max_iterations,
-    )
+    return IkSolution(q[:N_ARM].copy(), e_pos, e_rot, p.max_iterations)
 
 
 def solve_ik(

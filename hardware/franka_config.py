@@ -68,6 +68,7 @@ class FrankaConfig:
 
     realtime: Literal["enforce", "ignore"]
     switch_interval: float = field(metadata=bounds(lo=1e-5, hi=0.005))
+    loop_priority: int = field(metadata=bounds(lo=0, hi=99))
     collision: CollisionConfig
     guard: GuardConfig
     franka_hand: HandConfig

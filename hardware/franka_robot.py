@@ -23,6 +23,7 @@ request.
 
 from __future__ import annotations
 
+import os
 import sys
 import threading
 import time
@@ -125,6 +126,7 @@ class FrankaRobot:
         self.stats = LoopStats()
         self._lock = threading.Condition()
         self._state = self._convert(raw)
+        self._state_wall = time.perf_counter()  # when the last state came
         self._controller: Controller | None = None
         self._fault: str | None = None
         self._closing = False
@@ -132,8 +134,11 @@ class FrankaRobot:
         self._wake_at = 0.0
         self._previous_switch = sys.getswitchinterval()
         sys.setswitchinterval(config.switch_interval)
+        self.priority_note = ""
+        self._prioritised = threading.Event()
         self._thread = threading.Thread(target=self._serve, name="franka-1kHz", daemon=True)
         self._thread.start()
+        self._prioritised.wait(timeout=1.0)
 
     # --- the Robot protocol -------------------------------------------------------------
 
@@ -150,18 +155,23 @@ class FrankaRobot:
 
     def step(self, dt: float) -> None:
         """Wait until the robot's clock is ``dt`` past the previous step (at once if the tree
-        is already late); raise ``RobotFault`` if the robot stopped."""
+        is already late); raise ``RobotFault`` if the robot stopped, or if no state came for
+        ``guard.state_timeout`` (a robot's clock may run slower than the wall's, as
+        franka-sim's does when the loop lags: only silence is a fault)."""
         target = self._mark + dt
-        deadline = time.perf_counter() + dt + self.config.guard.state_timeout
+        timeout = self.config.guard.state_timeout
+        deadline = time.perf_counter() + dt + timeout
         with self._lock:
             self._wake_at = target - 5e-4  # the loop wakes this thread then, not every cycle
             while self._fault is None and self._state.t < target - 5e-4:
                 woke = self._lock.wait(timeout=max(deadline - time.perf_counter(), 0.0))
-                if not woke and self._state.t < target - 5e-4:
-                    self._fault = (
-                        f"no state from robot {self.host} for "
-                        f"{self.config.guard.state_timeout * 1e3:.0f} ms"
-                    )
+                if woke or self._state.t >= target - 5e-4:
+                    continue
+                silence = time.perf_counter() - self._state_wall
+                if silence < timeout:  # states still come: the robot's clock is slow
+                    deadline = time.perf_counter() + timeout - silence
+                    continue
+                self._fault = f"no state from robot {self.host} for {silence * 1e3:.0f} ms"
             fault, now = self._fault, self._state.t
         if fault is not None:
             raise RobotFault(fault)
@@ -234,12 +244,37 @@ class FrankaRobot:
 
     def _publish(self, state: RobotState, fault: str | None = None) -> None:
         with self._lock:
-            self._state = state
+            if state is not self._state:
+                self._state, self._state_wall = state, time.perf_counter()
             if fault is not None and self._fault is None:
                 self._fault = fault
             self._lock.notify_all()
 
+    def _prioritise(self) -> None:
+        """Give this (the loop's) thread SCHED_FIFO at ``config.loop_priority`` when real time
+        is enforced, as libfranka's own control loop does; ``priority_note`` says what it got.
+        A refusal stops the robot with the reason."""
+        priority = self.config.loop_priority
+        if priority == 0 or self.config.realtime == "ignore":
+            # franka-sim shares the machine: a FIFO loop would starve the robot it talks to
+            # (measured on 2 cores: 337 Hz and a velocity stop instead of 927 Hz)
+            why = "loop_priority 0" if priority == 0 else "realtime: ignore"
+            self.priority_note = f"normal scheduling ({why})"
+            return
+        try:
+            os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(priority))
+        except (OSError, AttributeError) as exc:
+            self.priority_note = (
+                f"normal scheduling: SCHED_FIFO {priority} refused ({exc}); raise the rtprio "
+                "limit (README: Running on a real Franka)"
+            )
+            self._publish(self._state, f"the 1 kHz loop cannot run in real time: {exc}")
+            return
+        self.priority_note = f"SCHED_FIFO priority {priority}"
+
     def _serve(self) -> None:
+        self._prioritise()
+        self._prioritised.set()
         while True:
             with self._lock:
                 if self._closing:
@@ -285,7 +320,7 @@ class FrankaRobot:
                 )
                 state = self._convert(raw, g_robot)
                 with self._lock:
-                    self._state = state
+                    self._state, self._state_wall = state, wall
                     controller = None if self._closing else self._controller
                     if state.t >= self._wake_at:
                         self._lock.notify_all()

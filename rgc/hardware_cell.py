@@ -9,6 +9,7 @@ the board's true pose is unknown.
 
 from __future__ import annotations
 
+import gc
 from pathlib import Path
 
 import numpy as np
@@ -51,6 +52,11 @@ class HardwareCell:
             detector, load_hand_eye().ee_T_cam.T, calibrated_camera=False
         )
         self.overhead = detector.overhead.T
+        # What exists now lives as long as the run: keep it out of the garbage collector's
+        # full passes, which hold the GIL (20 ms for a process with a simulated world,
+        # measured) and with it the 1 kHz loop.
+        gc.collect()
+        gc.freeze()
 
     def _base_T_ee(self) -> NDArray[np.float64]:
         state = self.robot.state()
@@ -67,6 +73,11 @@ class HardwareCell:
         return None
 
     def close(self) -> None:
+        """Brakes, prints the 1 kHz loop's figures over the run's last two minutes, and
+        disconnects."""
         self.robot.set_controller(None)
+        report = self.robot.loop_report()
+        if report is not None:
+            print(f"robot loop: {report.line()}")
         for part in (self.camera, self.robot, self.gripper):
             part.close()

@@ -79,6 +79,7 @@ def _check(host: str, config: FrankaConfig, hold_s: float) -> int:
             else "ours (the robot serves no gravity vector: it compensates gravity itself)"
         )
         print(f"  gravity compensation subtracted: {source}")
+        print(f"  1 kHz loop thread: {robot.priority_note}")
         p = model.fk(state.q, state.gripper_width)[:3, 3]
         print(f"  ee at ({p[0]:.4f}, {p[1]:.4f}, {p[2]:.4f}) m in the base frame")
         print(f"holding the pose for {hold_s:.1f} s under a joint impedance ...")

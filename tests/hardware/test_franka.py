@@ -247,6 +247,7 @@ def test_rgc_run_on_the_robot_locates_the_board_in_a_recording(sim, tmp_path) ->
     result = json.loads(report.read_text())
     assert result["status"] == "SUCCESS" and result["profile"]["name"] == "hardware"
     assert result["board"]["true_pose"] is None  # a real cell knows no truth
+    assert "robot loop: " in done.stdout and " lost cycles" in done.stdout
     # the estimate is the recorded view placed at the FR3's own hand pose (where it still is)
     robot = FrankaRobot(sim.host, dataclasses.replace(load_franka_config(), realtime="ignore"))
     try:
@@ -264,3 +265,56 @@ def test_rgc_run_on_the_robot_locates_the_board_in_a_recording(sim, tmp_path) ->
         assert gripper.width() < 0.035  # closed onto franka-sim's virtual 3 cm object
     finally:
         gripper.close()
+
+
+def test_the_loop_thread_gets_real_time_priority_only_where_real_time_is_enforced(
+    robot, monkeypatch
+) -> None:
+    import os
+    import types
+
+    # the test cell ignores real time: the loop keeps the normal scheduler
+    assert robot.priority_note == "normal scheduling (realtime: ignore)"
+    # enforced, the loop asks for SCHED_FIFO; a refusal stops the robot with the reason
+    asked: list[tuple[int, int]] = []
+    published: list[str | None] = []
+
+    def refuse(pid: int, policy: int, param: os.sched_param) -> None:
+        asked.append((policy, param.sched_priority))
+        raise PermissionError(1, "Operation not permitted")
+
+    monkeypatch.setattr(os, "sched_setscheduler", refuse)
+    enforced = types.SimpleNamespace(
+        config=dataclasses.replace(robot.config, realtime="enforce", loop_priority=80),
+        _state=robot.state(),
+        _publish=lambda state, fault=None: published.append(fault),
+    )
+    FrankaRobot._prioritise(enforced)
+    assert asked == [(os.SCHED_FIFO, 80)]
+    assert published[0] is not None and "cannot run in real time" in published[0]
+    assert "refused" in enforced.priority_note and "rtprio" in enforced.priority_note
+
+
+def test_a_robot_that_falls_silent_stops_the_tree_with_the_reason(sim, robot) -> None:
+    import os
+    import signal
+
+    state = robot.state()
+    check = robot.config.check
+    robot.set_controller(
+        JointImpedance(robot.model, state.q, np.array(check.stiffness), np.array(check.damping))
+    )
+    robot.step(0.1)
+    os.killpg(sim.process.pid, signal.SIGSTOP)  # the robot stops answering
+    try:
+        t0 = time.perf_counter()
+        # ours, or libfranka's own receive timeout, whichever comes first
+        silent = r"no state from robot 127\.0\.0\.1 for \d+ ms|UDP receive: Timeout"
+        with pytest.raises(RobotFault, match=silent):
+            while time.perf_counter() - t0 < 5.0:
+                robot.step(0.01)
+        # pylibfranka's readOnce holds the GIL while it waits, so the tree itself runs again
+        # only when libfranka's own receive times out (2 s measured): not state_timeout
+        assert time.perf_counter() - t0 < 4.0
+    finally:
+        os.killpg(sim.process.pid, signal.SIGCONT)
