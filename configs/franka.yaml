@@ -11,8 +11,9 @@ realtime: enforce
 # worst period, 0.5 ms 886 Hz and 3.6 ms, 0.1 ms 940 Hz and 2.2 ms.
 switch_interval: 0.0002     # s
 
-# With `realtime: enforce` the 1 kHz loop's thread runs under SCHED_FIFO at this priority
-# (1-99; 0: the normal scheduler), as libfranka's own control loop does: the tree's computing
+# With `realtime: enforce` the 1 kHz loop's thread and the robot's link process
+# (hardware/fci_link.py) run under SCHED_FIFO at this priority (1-99; 0: the normal
+# scheduler), as libfranka's own control loop does: the tree's computing
 # threads (the main thread, OpenCV's) then cannot keep it off a core, and it takes the GIL
 # the moment the tree lets go of it. It needs the rtprio limit (README: Running on a real
 # Franka); a refusal stops the robot with the reason. With `ignore` the loop keeps the normal

@@ -7,7 +7,7 @@ trajectory:
 joint_controller:
   # Joint impedance around the trajectory, on top of feed-forward inverse dynamics.
   stiffness: [600.0, 600.0, 600.0, 600.0, 250.0, 150.0, 50.0]   # Nm/rad
-  damping_ratio: 1.0        # of each mode of M and K at start (control/joint_controller.py)
+  damping_ratio: 1.0        # D = 2 zeta sqrt(K M_ii) from the inertia at start
   # integral action while holding the trajectory's end, 1/s (K_I = rate K), limited per joint:
   # joint friction (0.15-0.85 Nm on a Panda, Gaz et al. RA-L 2019) and mass errors leave a
   # steady error K alone cannot remove (0.3 Nm at 50 Nm/rad is 6 mrad on joint 7)

@@ -2,14 +2,8 @@
 
     tau = M(q) ddq_d + C(q, dq) dq + g(q) + K (q_d - q) + D (dq_d - dq) [+ K_I int (q_d - q)]
 
-The feed-forward term is computed by recursive Newton-Euler at the measured state. D damps each
-of the arm's modes critically from the inertia at start (``modal_damping``: the double
-diagonalisation of M and K, Albu-Schaeffer et al. 2003), D = 2 zeta M^1/2 (M^-1/2 K M^-1/2)^1/2
-M^1/2. A per-joint D_i = 2 zeta sqrt(K_i M_ii) overdamps the modes whose inertia is small
-against the joints' own: with joints 1 and 3 in line (q2 = 0) their counter-rotation moves
-little mass but gets both joints' damping, and with the one or two cycles of delay of a real
-robot's network loop that damping itself oscillates (measured on franka-sim: joint 3 at
-2.56 rad/s on a 0.1 rad move; with the modal D the same move ends within 0.3 mrad). After the
+The feed-forward term is computed by recursive Newton-Euler at the measured state; D is
+critically damped per joint from the inertia at start, D_i = 2 zeta sqrt(K_i M_ii). After the
 trajectory's end it holds the last point; there an integral term (``hold_integral_rate`` times
 K, clamped to ``hold_integral_limit``) takes out the steady error that joint friction and a
 model's mass errors leave (K e alone must exceed the friction: 0.3 Nm on joint 7 at 50 Nm/rad
@@ -30,19 +24,6 @@ from control.saturation import TorqueLimiter, check_state
 from control.trajectory import JointTrajectory
 
 Vec = NDArray[np.float64]
-
-
-def modal_damping(M: NDArray[np.float64], K: Vec, zeta: float) -> NDArray[np.float64]:
-    """The damping matrix that makes each mode of the mass matrix ``M`` and the diagonal
-    stiffness ``K`` damped by ``zeta``: 2 zeta M^1/2 (M^-1/2 K M^-1/2)^1/2 M^1/2 (symmetric,
-    positive definite; for a diagonal M it is 2 zeta sqrt(K_i M_ii) per joint)."""
-    w, V = np.linalg.eigh(M)
-    root = (V * np.sqrt(w)) @ V.T
-    inv_root = (V / np.sqrt(w)) @ V.T
-    w2, V2 = np.linalg.eigh(inv_root @ (K[:, None] * inv_root))
-    S = (V2 * np.sqrt(np.maximum(w2, 0.0))) @ V2.T
-    D = 2.0 * zeta * root @ S @ root
-    return 0.5 * (D + D.T)
 
 
 class JointTrajectoryController:
@@ -66,7 +47,7 @@ class JointTrajectoryController:
         self.trajectory = trajectory
         self.K = np.asarray(params.stiffness)
         self._zeta = params.damping_ratio
-        self.D: NDArray[np.float64] | None = None  # 7x7, from the inertia at start
+        self.D: Vec | None = None
         self.limiter = TorqueLimiter(
             model.tau_max, model.arm.torque_rate_limit, trajectory.dt, previous_user_torque
         )
@@ -91,7 +72,7 @@ class JointTrajectoryController:
         if self.t0 is None:
             self.t0 = state.t
             M = self.model.mass_matrix(state.q, state.gripper_width)
-            self.D = modal_damping(M, self.K, self._zeta)
+            self.D = 2.0 * self._zeta * np.sqrt(self.K * np.diag(M))
         self.t = state.t - self.t0
         q_d, dq_d, ddq_d = self.trajectory.sample(self.t)
         m, d = self.model.model, self.model.data
@@ -101,7 +82,7 @@ class JointTrajectoryController:
         g = pin.computeGeneralizedGravity(m, d, q)[:N_ARM]
         e = q_d - state.q
         self.tracking_error = e
-        tau_user = tau_id - g + self.K * e + self.D @ (dq_d - state.dq)
+        tau_user = tau_id - g + self.K * e + self.D * (dq_d - state.dq)
         if self.done and self._i_limit > 0.0 and self.K_I.any():
             if self.integrating:
                 self._integral = np.clip(

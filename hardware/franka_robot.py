@@ -2,10 +2,12 @@
 
 pylibfranka 0.21 has no callback API: ``start_torque_control()`` returns a handle whose
 ``readOnce()`` blocks until the robot's next state (1 kHz) and whose ``writeOnce()`` sends the
-command for that cycle. A dedicated thread runs that loop and calls the active controller on
-each state; the tree (the main thread, 100 Hz) only swaps the controller and waits in
-``step(dt)`` until the robot's clock has moved by ``dt``, so it never blocks the loop. With no
-controller the thread only reads the state, and the robot holds itself on its brakes.
+command for that cycle. Those calls run in a process of their own (``hardware.fci_link``:
+pylibfranka holds the GIL while it waits); a thread here waits for each state from it,
+calls the active controller and hands the torque back. The tree (the main thread, 100 Hz)
+only swaps the controller and waits in ``step(dt)`` until the robot's clock has moved by
+``dt``, so it never blocks the loop. With no controller the thread only reads the state, and
+the robot holds itself on its brakes.
 
 Torques: our controllers return the total joint torque, gravity included (the simulated
 robot's convention, ``control.interfaces.Controller``). A Franka adds its own gravity
@@ -28,6 +30,7 @@ import sys
 import threading
 import time
 from collections.abc import Callable
+from types import SimpleNamespace
 from typing import Literal
 
 import numpy as np
@@ -35,6 +38,7 @@ from numpy.typing import NDArray
 
 from control.interfaces import Controller, RobotState
 from control.model import RobotModel
+from hardware.fci_link import FciLink, LinkError, LinkState
 from hardware.fci_model import fetch_urdf
 from hardware.franka_config import FrankaConfig
 from hardware.loop_stats import LoopReport, LoopStats
@@ -53,12 +57,6 @@ def _franka():  # imported late: the extra rgc[franka] is optional
             f"pylibfranka is not installed ({exc}): pip install 'rgc[franka]'"
         ) from None
     return pylibfranka
-
-
-def error_names(errors: object) -> list[str]:
-    """The names of the active errors of a libfranka ``Errors`` ("[a, b]" as text)."""
-    text = str(errors).strip().strip("[]")
-    return [e.strip().strip('"') for e in text.split(",") if e.strip()]
 
 
 class FrankaRobot:
@@ -80,39 +78,44 @@ class FrankaRobot:
         model: RobotModel | None = None,
         width: Callable[[], float] | None = None,
     ) -> None:
-        pf = _franka()
+        _franka()  # here, not in the link's process: a missing extra is one line
         self.host = host
         self.config = config
         # before pylibfranka connects: the robot serves one client at a time
         urdf = fetch_urdf(host) if model is None else None
         self._width = width or (lambda: 0.0)
-        realtime = (
-            pf.RealtimeConfig.kEnforce
-            if config.realtime == "enforce"
-            else pf.RealtimeConfig.kIgnore
-        )
+        c = config.collision
         try:
-            self._robot = pf.Robot(host, realtime)
-            c = config.collision
-            self._robot.set_collision_behavior(
-                list(c.lower_torque), list(c.upper_torque), list(c.lower_force), list(c.upper_force)
+            self._link = FciLink(
+                host,
+                config.realtime,
+                (
+                    list(c.lower_torque),
+                    list(c.upper_torque),
+                    list(c.lower_force),
+                    list(c.upper_force),
+                ),
+                priority=config.loop_priority if config.realtime == "enforce" else 0,
             )
-            self._franka_model = self._robot.load_model()
-            raw = self._robot.read_once()
-        except (pf.NetworkException, pf.RealtimeException, pf.CommandException) as exc:
-            raise RobotFault(f"robot {host}: {exc}") from None
+        except LinkError as exc:
+            raise RobotFault(str(exc)) from None
+        first = self._link.first
+        raw = LinkState.from_dict(first)
         if urdf is not None:
-            model, self.end_effector = model_from_robot(urdf, raw, config.franka_hand)
+            model, self.end_effector = model_from_robot(
+                urdf, SimpleNamespace(**first), config.franka_hand
+            )
         else:
             self.end_effector = "end effector: as the given model has it"
         self.model: RobotModel = model
-        errors = error_names(raw.current_errors)
+        errors = first["current_errors"]
         if errors:
+            self._link.close()
             raise RobotFault(
                 f"robot {host} is in error ({', '.join(errors)}): clear the cause, then "
                 f"`rgc robot recover {host}`"
             )
-        g = np.asarray(self._franka_model.gravity(raw), dtype=float)
+        g = raw.gravity
         #: whose gravity vector the robot compensates itself with
         self.gravity_source: GravitySource = "robot" if np.any(np.abs(g) > 1e-9) else "model"
         self.guard = TorqueGuard(
@@ -128,6 +131,7 @@ class FrankaRobot:
         self._state = self._convert(raw)
         self._state_wall = time.perf_counter()  # when the last state came
         self._controller: Controller | None = None
+        self._in_session = False  # the loop runs a torque-control session
         self._fault: str | None = None
         self._closing = False
         self._mark = self._state.t
@@ -194,10 +198,11 @@ class FrankaRobot:
     def recover(self) -> None:
         """Clear a reflex with libfranka's automatic error recovery (an explicit request)."""
         self.set_controller(None)
-        pf = _franka()
+        with self._lock:  # the loop leaves its session first (the link serves one at a time)
+            self._lock.wait_for(lambda: not self._in_session, timeout=2.0)
         try:
-            self._robot.automatic_error_recovery()
-        except (pf.CommandException, pf.NetworkException) as exc:
+            self._link.recover()
+        except LinkError as exc:
             raise RobotFault(f"robot {self.host}: error recovery failed: {exc}") from None
         with self._lock:
             self._fault = None
@@ -216,27 +221,26 @@ class FrankaRobot:
         sys.setswitchinterval(self._previous_switch)
         # disconnect now, not when the garbage is collected: a robot serves one client at a
         # time, and the next connection (a new run, franka-sim's next test) waits for this one
-        self._robot = self._franka_model = None
+        self._link.close()
 
     # --- the loop thread ----------------------------------------------------------------
 
-    def _convert(self, raw: object, g_robot: Vec | None = None) -> RobotState:
+    def _convert(self, raw: LinkState) -> RobotState:
         """Our state from libfranka's; with a robot that serves no gravity, the measured and
         commanded torques gain our model's gravity (see the module docstring)."""
-        self._mode = raw.robot_mode.name
-        q = np.array(raw.q, dtype=float)
+        self._mode = raw.mode
+        q = raw.q
         width = float(self._width())
-        tau_j = np.array(raw.tau_J, dtype=float)
-        tau_d = np.array(raw.tau_J_d, dtype=float)
+        tau_j, tau_d = raw.tau_J, raw.tau_J_d
         if self.gravity_source == "model":
             g = self.model.gravity(q, width)
             tau_j, tau_d = tau_j + g, tau_d + g
-        elif g_robot is not None:
-            tau_d = tau_d + g_robot
+        else:
+            tau_d = tau_d + raw.gravity
         return RobotState(
-            t=raw.time.to_sec(),
+            t=raw.time,
             q=q,
-            dq=np.array(raw.dq, dtype=float),
+            dq=raw.dq,
             tau_measured=tau_j,
             tau_commanded=tau_d,
             gripper_width=width,
@@ -290,47 +294,41 @@ class FrankaRobot:
                 time.sleep(0.01)
 
     def _idle_read(self) -> None:
-        pf = _franka()
         try:
-            raw = self._robot.read_once()
-        except pf.NetworkException as exc:
-            self._publish(self._state, f"robot {self.host}: {exc}")
+            raw = LinkState.from_dict(self._link.read())
+        except LinkError as exc:
+            self._publish(self._state, str(exc))
             time.sleep(0.01)
             return
-        g = np.asarray(self._franka_model.gravity(raw)) if self.gravity_source == "robot" else None
-        self._publish(self._convert(raw, g))
+        self._publish(self._convert(raw))
         with self._lock:  # 100 Hz while idle; a new controller wakes it at once
             if self._controller is None and not self._closing:
                 self._lock.wait(timeout=0.009)
 
     def _control(self) -> None:
         """One torque-control session: until the controller is None, or a fault."""
-        pf = _franka()
-        state, sent, step = self._state, None, None
+        link, state, sent, step = self._link, self._state, None, None
         try:
-            handle = self._robot.start_torque_control()
+            with self._lock:
+                self._in_session = True
+            link.start()
             self.stats.clear()
             while True:
-                raw, period = handle.readOnce()
+                raw = link.wait_state(self.config.guard.state_timeout)
                 wall = time.perf_counter()
-                g_robot = (
-                    np.asarray(self._franka_model.gravity(raw), dtype=float)
-                    if self.gravity_source == "robot"
-                    else None
-                )
-                state = self._convert(raw, g_robot)
+                state = self._convert(raw)
                 with self._lock:
                     self._state, self._state_wall = state, wall
                     controller = None if self._closing else self._controller
                     if state.t >= self._wake_at:
                         self._lock.notify_all()
                 if controller is None:
-                    self._finish(handle, pf)
+                    link.send(np.zeros(7), finish=True)
                     return
                 try:
                     tau = np.asarray(controller.compute(state), dtype=float)
-                    g = g_robot if g_robot is not None else self.robot_gravity(state)
-                    before = np.array(raw.tau_J_d, dtype=float) if sent is None else sent
+                    g = raw.gravity if self.gravity_source == "robot" else self.robot_gravity(state)
+                    before = raw.tau_J_d if sent is None else sent
                     command = self.guard.limit_rate(tau - g, before)
                     self.guard.check(state, command + g, command, before)
                 except Exception as exc:  # the guard's stop or a controller's error
@@ -342,33 +340,21 @@ class FrankaRobot:
                         )
                     )
                     self._publish(state, reason)
-                    self._finish(handle, pf)
+                    link.send(np.zeros(7), finish=True)
                     return
-                handle.writeOnce(pf.Torques(command.tolist()))
+                link.send(command)
                 step, sent = command - before, command
-                self.stats.record(
-                    wall,
-                    period.to_sec(),
-                    time.perf_counter() - wall,
-                    raw.control_command_success_rate,
-                )
-        except (pf.ControlException, pf.CommandException, pf.NetworkException) as exc:
-            self._publish(state, self._reason(exc, state, step, pf))
+                self.stats.record(wall, raw.period, time.perf_counter() - wall, raw.success_rate)
+        except LinkError as exc:
+            self._publish(state, self._reason(exc, state, step))
+        finally:
+            with self._lock:
+                self._in_session = False
+                self._lock.notify_all()
 
-    def _finish(self, handle: object, pf: object) -> None:
-        """End the session: the robot takes over and brakes."""
-        done = pf.Torques([0.0] * 7)
-        done.motion_finished = True
-        try:
-            handle.writeOnce(done)
-        except (pf.ControlException, pf.CommandException) as exc:
-            self._publish(self._state, f"robot {self.host}: {exc}")
-
-    def _reason(self, exc: Exception, state: RobotState, step: Vec | None, pf: object) -> str:
-        try:
-            errors = error_names(self._robot.read_once().last_motion_errors)
-        except Exception:  # the link itself is gone
-            errors = []
-        if not errors:
-            return f"robot {self.host}: {type(exc).__name__}: {exc}"
-        return explain_reflex(errors, state, step, (self.model.q_lower, self.model.q_upper))
+    def _reason(self, exc: LinkError, state: RobotState, step: Vec | None) -> str:
+        if exc.kind == "LinkError":
+            return f"robot {self.host}: {exc}"
+        if not exc.errors:
+            return f"robot {self.host}: {exc.kind}: {exc}"
+        return explain_reflex(exc.errors, state, step, (self.model.q_lower, self.model.q_upper))

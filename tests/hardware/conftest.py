@@ -95,8 +95,44 @@ def franka_sim_factory(
     def start(*args: str) -> FrankaSim:
         log = tmp_path_factory.mktemp("franka-sim") / "server.log"
         started.append(start_franka_sim(log, *args))
+        move_to_ready(HOST)
         return started[-1]
 
     yield start
     for sim in started:
         stop_franka_sim(sim)
+
+
+def move_to_ready(host: str) -> None:
+    """Bring franka-sim's arm from its start pose to the ready pose (configs/robot.yaml's home)
+    slowly, under a joint impedance with Franka's example gains whose set point travels.
+
+    franka-sim starts with joints 1 and 3 in line (q2 = 0), where the joint trajectory
+    controller's per-joint damping (from the mass matrix's diagonal) leaves their counter-
+    rotation underdamped and, with the network loop's delay, oscillating; a user starts from
+    the ready pose, and so do these tests. (A modal damping of the joint controller held there,
+    but made the simulated arm unstable in a touch's approach: reverted.)
+    """
+    import dataclasses
+
+    import numpy as np
+
+    from control.joint_impedance import JointImpedance
+    from hardware.franka_config import load_franka_config
+    from hardware.franka_robot import FrankaRobot
+
+    robot = FrankaRobot(host, dataclasses.replace(load_franka_config(), realtime="ignore"))
+    try:
+        q0, home = robot.state().q.copy(), robot.model.home_q
+        check = robot.config.check
+        hold = JointImpedance(robot.model, q0, np.array(check.stiffness), np.array(check.damping))
+        robot.set_controller(hold)
+        steps = 300  # 3 s
+        for k in range(1, steps + 51):
+            s = min(k / steps, 1.0)
+            hold.q_d = q0 + (3 * s**2 - 2 * s**3) * (home - q0)
+            robot.step(0.01)
+        assert np.abs(robot.state().q - home).max() < 0.02, robot.state().q
+    finally:
+        robot.set_controller(None)
+        robot.close()

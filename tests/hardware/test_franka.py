@@ -308,13 +308,12 @@ def test_a_robot_that_falls_silent_stops_the_tree_with_the_reason(sim, robot) ->
     os.killpg(sim.process.pid, signal.SIGSTOP)  # the robot stops answering
     try:
         t0 = time.perf_counter()
-        # ours, or libfranka's own receive timeout, whichever comes first
-        silent = r"no state from robot 127\.0\.0\.1 for \d+ ms|UDP receive: Timeout"
-        with pytest.raises(RobotFault, match=silent):
+        with pytest.raises(RobotFault, match=r"no state from (the )?robot .*for \d+ ms"):
             while time.perf_counter() - t0 < 5.0:
                 robot.step(0.01)
-        # pylibfranka's readOnce holds the GIL while it waits, so the tree itself runs again
-        # only when libfranka's own receive times out (2 s measured): not state_timeout
-        assert time.perf_counter() - t0 < 4.0
+        # the link's process waits for the robot, not the tree's (pylibfranka's readOnce holds
+        # the GIL while it waits: in this process the tree would run again only at libfranka's
+        # own 2 s receive timeout)
+        assert time.perf_counter() - t0 < robot.config.guard.state_timeout + 0.5
     finally:
         os.killpg(sim.process.pid, signal.SIGCONT)
