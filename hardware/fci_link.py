@@ -152,7 +152,13 @@ class FciLink:
             pass_fds=(child.fileno(),),
         )
         child.close()
-        self.first: dict[str, Any] = self._ask(["connect", [list(c) for c in collision]], timeout)
+        try:
+            self.first: dict[str, Any] = self._ask(
+                ["connect", [list(c) for c in collision]], timeout
+            )
+        except LinkError:
+            self.close()  # the child has ended or is told to: reap it
+            raise
 
     # -- commands ----------------------------------------------------------------------------
     def _reply(self, timeout: float) -> Any:
