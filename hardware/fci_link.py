@@ -161,16 +161,20 @@ class FciLink:
             raise
 
     # -- commands ----------------------------------------------------------------------------
-    def _reply(self, timeout: float) -> Any:
+    def _receive(self, timeout: float, silence: str) -> tuple[bytes, bytes]:
+        """The child's next message; ``silence`` is the error when none comes in time."""
         self._sock.settimeout(timeout)
         try:
-            kind, payload = _recv(self._sock)
+            return _recv(self._sock)
         except TimeoutError:
-            raise LinkError(
-                "LinkError", f"the robot's link did not answer in {timeout:.1f} s"
-            ) from None
+            raise LinkError("LinkError", silence) from None
         except (EOFError, OSError):
             raise LinkError("LinkError", "the robot's link process ended") from None
+
+    def _reply(self, timeout: float) -> Any:
+        kind, payload = self._receive(
+            timeout, f"the robot's link did not answer in {timeout:.1f} s"
+        )
         if kind != b"j":
             raise LinkError("LinkError", f"the robot's link sent {kind!r} where a reply was due")
         reply = json.loads(payload)
@@ -206,15 +210,9 @@ class FciLink:
         Raises:
             LinkError: the robot's error, or no state within ``timeout`` s.
         """
-        self._sock.settimeout(timeout)
-        try:
-            kind, payload = _recv(self._sock)
-        except TimeoutError:
-            raise LinkError(
-                "LinkError", f"no state from the robot for {timeout * 1e3:.0f} ms"
-            ) from None
-        except (EOFError, OSError):
-            raise LinkError("LinkError", "the robot's link process ended") from None
+        kind, payload = self._receive(
+            timeout, f"no state from the robot for {timeout * 1e3:.0f} ms"
+        )
         if kind == b"j":
             reply = json.loads(payload)
             raise (
