@@ -16,6 +16,7 @@ import subprocess
 import time
 from collections.abc import Callable, Iterator
 from pathlib import Path
+from typing import Any
 
 import pytest
 
@@ -103,9 +104,13 @@ def franka_sim_factory(
         stop_franka_sim(sim)
 
 
-def move_to_ready(host: str) -> None:
-    """Bring franka-sim's arm from its start pose to the ready pose (configs/robot.yaml's home)
-    slowly, under a joint impedance with Franka's example gains whose set point travels.
+def move_to_ready(
+    host: str, goal: Callable[[Any, Any], Any] | None = None, softer: float = 1.0
+) -> None:
+    """Bring franka-sim's arm from where it is to the ready pose (configs/robot.yaml's home),
+    or to ``goal(model, q)`` (joint positions, rad), slowly, under a joint impedance with
+    Franka's example gains (stiffness divided by ``softer``, damping by its root) whose set
+    point travels.
 
     franka-sim starts with joints 1 and 3 in line (q2 = 0), where the joint trajectory
     controller's per-joint damping (from the mass matrix's diagonal) leaves their counter-
@@ -123,16 +128,24 @@ def move_to_ready(host: str) -> None:
 
     robot = FrankaRobot(host, dataclasses.replace(load_franka_config(), realtime="ignore"))
     try:
-        q0, home = robot.state().q.copy(), robot.model.home_q
+        q0 = robot.state().q.copy()
+        home = robot.model.home_q if goal is None else goal(robot.model, q0)
         check = robot.config.check
-        hold = JointImpedance(robot.model, q0, np.array(check.stiffness), np.array(check.damping))
+        K, D = np.array(check.stiffness) / softer, np.array(check.damping) / np.sqrt(softer)
+        hold = JointImpedance(robot.model, q0, K, D)
         robot.set_controller(hold)
         steps = 300  # 3 s
         for k in range(1, steps + 51):
             s = min(k / steps, 1.0)
             hold.q_d = q0 + (3 * s**2 - 2 * s**3) * (home - q0)
             robot.step(0.01)
-        assert np.abs(robot.state().q - home).max() < 0.02, robot.state().q
+        assert np.abs(robot.state().q - home).max() < 0.02 * softer, robot.state().q
     finally:
         robot.set_controller(None)
         robot.close()
+
+
+@pytest.fixture
+def move_slowly() -> Callable[..., None]:
+    """``move_to_ready``, for a test that needs the arm somewhere first."""
+    return move_to_ready

@@ -194,7 +194,7 @@ trees:
 """
 
 
-def test_rgc_run_on_the_robot_locates_the_board_in_a_recording(sim, tmp_path) -> None:
+def test_rgc_run_on_the_robot_locates_the_board_in_a_recording(sim, tmp_path, move_slowly) -> None:
     import json
 
     from control.model import RobotModel
@@ -220,6 +220,15 @@ def test_rgc_run_on_the_robot_locates_the_board_in_a_recording(sim, tmp_path) ->
     write_recording(tmp_path / "overhead.db3", frames)
     tree = tmp_path / "locate.yaml"
     tree.write_text(LOCATE_TREE)
+    # the arm over the board first, slowly: the run's own move there is then a short one (on
+    # these 2 cores the loop can fall to 300 Hz, and a long joint motion under the per-joint
+    # damping then oscillates into the velocity guard; test_a_joint_motion_reaches_its_goal
+    # covers the motion itself)
+    from control.ik import solve_ik
+
+    overhead = load_detector_config().overhead.T
+    ik = load_motion_config().ik
+    move_slowly(sim.host, lambda model, q: solve_ik(model, overhead, q, ik).q, softer=4.0)
     report = tmp_path / "report.json"
     done = subprocess.run(
         [
