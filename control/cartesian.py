@@ -21,7 +21,7 @@ from numpy.typing import NDArray
 from ruckig import InputParameter, Result, Ruckig, Trajectory
 
 from control.interfaces import RobotState
-from control.model import RobotModel
+from control.model import Dynamics, RobotModel
 from control.saturation import TorqueLimiter, check_state, solve
 
 Vec = NDArray[np.float64]
@@ -71,6 +71,7 @@ class CartesianLineController:
         self.duration = 0.0
         self.error = np.zeros(6)
         self._eps6 = 1e-6 * np.eye(6)
+        self.dyn: Dynamics | None = None
 
     @property
     def done(self) -> bool:
@@ -105,22 +106,24 @@ class CartesianLineController:
     def reference(self, s: float, ds: float) -> tuple[Vec, Mat, Vec]:
         """Set point at path parameter s in [0, 1] moving at ds 1/s: p, R, twist (base)."""
         p_ref = self.p0 + s * self.dp
-        R_ref = self.R0 @ pin.exp3(s * self.w)
-        return p_ref, R_ref, np.concatenate((ds * self.dp, self.R0 @ (ds * self.w)))
+        R_ref = self.R0.dot(pin.exp3(s * self.w))
+        return p_ref, R_ref, np.concatenate((ds * self.dp, self.R0.dot(ds * self.w)))
 
     def compute(self, state: RobotState) -> Vec:
         check_state(state)
         dyn = self.model.dynamics(state.q, state.dq, state.gripper_width)
+        self.dyn = dyn  # this cycle's, for a subclass (the model still holds this state)
         if not self.started:
             self._start(state, dyn.p, dyn.R)
         self.t = state.t - self.t0
         s, ds, _ = self._profile.at_time(min(self.t, self.duration))
         s, ds = s[0], (ds[0] if self.t < self.duration else 0.0)
         p_ref, R_ref, v_ref = self.reference(s, ds)
-        e = np.concatenate((p_ref - dyn.p, dyn.R @ pin.log3(dyn.R.T @ R_ref)))
+        # ndarray.dot, not @: the same BLAS products at a third of matmul's call overhead
+        e = np.concatenate((p_ref - dyn.p, dyn.R.dot(pin.log3(dyn.R.T.dot(R_ref)))))
         self.error = e
         J = dyn.J
-        F = self.K * e + self.D * (v_ref - J @ state.dq)
+        F = self.K * e + self.D * (v_ref - J.dot(state.dq))
         if self.t >= self.duration and self.K_I_rate > 0.0:
             if self.integrating:
                 self._integral = np.clip(
@@ -129,9 +132,9 @@ class CartesianLineController:
                     self._i_limit,
                 )
             F = F + self._integral
-        X = solve(J @ J.T + self._eps6, J)
+        X = solve(J.dot(J.T) + self._eps6, J)
         tau_null = 10.0 * (self.posture - state.q) - 2.0 * state.dq
-        tau_user = dyn.eta + J.T @ (F - X @ tau_null) + tau_null
+        tau_user = dyn.eta + (F - X.dot(tau_null)).dot(J) + tau_null  # J^T (F - X tau_null)
         return self.limiter(tau_user, dyn.g)
 
     def position_error(self) -> float:

@@ -67,6 +67,7 @@ class GuardedLineController(CartesianLineController):
         #: the force applied along the motion, N (0 until tared)
         self.applied_force = 0.0
         self._hold: tuple[Vec, Mat] | None = None
+        self._u: Vec | None = None  # the unit direction of the line, once started
 
     @property
     def in_contact(self) -> bool:
@@ -79,15 +80,17 @@ class GuardedLineController(CartesianLineController):
 
     def compute(self, state: RobotState) -> Vec:
         tau = super().compute(state)
-        dyn = self.model.dynamics(state.q, state.dq, state.gripper_width)
+        dyn = self.dyn  # the line's, of this cycle: the model still holds this state
+        assert dyn is not None
         tau_ext = self.observer.update(state, dyn.g, loaded=True)
         if not self._tared:
             if self.t >= self.tare_s:
                 self.observer.remove_bias()
                 self._tared = True
             return tau
-        length = float(np.linalg.norm(self.dp))
-        u = self.dp / max(length, 1e-9)
+        if self._u is None:
+            self._u = self.dp / max(float(np.linalg.norm(self.dp)), 1e-9)
+        u = self._u
         F_ext = MomentumObserver.wrench(dyn.J, tau_ext)
         self.applied_force = float(-F_ext[:3] @ u)
         if self.contact_pose is not None:

@@ -18,8 +18,10 @@ from numpy.typing import NDArray
 
 from control.interfaces import RobotState
 from control.model import N_ARM, RobotModel
+from control.saturation import solve_vector
 
 Vec = NDArray[np.float64]
+_DIAG6 = np.diag_indices(6)
 
 
 class MomentumObserver:
@@ -77,13 +79,13 @@ class MomentumObserver:
             self._integral[:] = 0.0
             self.tau_ext[:] = 0.0
             self._started = True
-        self._integral += (state.tau_measured + state.dq @ C - g + self.tau_ext) * self.dt
+        self._integral += (state.tau_measured + state.dq.dot(C) - g + self.tau_ext) * self.dt
         self.tau_ext = self.gain * (p - self._p0 - self._integral)
         return self.tau_ext - self.bias
 
     @staticmethod
     def wrench(J: NDArray[np.float64], tau_ext: Vec, damping: float = 1e-6) -> Vec:
         """F_ext (6) from tau_ext = J^T F_ext, damped least squares; J is 6x7."""
-        A = J @ J.T
-        A[np.diag_indices(6)] += damping
-        return np.linalg.solve(A, J @ tau_ext)
+        A = J.dot(J.T)
+        A[_DIAG6] += damping
+        return solve_vector(A, J.dot(tau_ext))

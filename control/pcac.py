@@ -257,8 +257,8 @@ class Pcac:
         da, db = A * w * ca_, A * w * cb_
         dda, ddb = -w * w * a, -w * w * b
         local = np.array([[da, db * ca, db * sa], [dda, ddb * ca, ddb * sa]])
-        twist = local @ self._task_R_init.T  # rows: omega, alpha in the task frame
-        return self.R_init @ Rxy, twist[0], twist[1]
+        twist = local.dot(self._task_R_init.T)  # rows: omega, alpha in the task frame
+        return self.R_init.dot(Rxy), twist[0], twist[1]
 
     # -- the set-point path and the force, while running ----------------------------------
     @property
@@ -327,9 +327,9 @@ class Pcac:
 
         # External wrench from the observer; the hand applies the opposite to the world.
         tau_ext = self.observer.update(state, dyn.g, loaded=True)
-        X = solve(J @ J.T + self._eps6, J)  # (J^T)^+, 6x7
+        X = solve(J.dot(J.T) + self._eps6, J)  # (J^T)^+, 6x7
         # rows of a 6-vector reshaped (2, 3) times R: each 3-vector rotated by R^T
-        f_applied = -((X @ tau_ext).reshape(2, 3) @ Rt).ravel()
+        f_applied = -(X.dot(tau_ext).reshape(2, 3).dot(Rt)).ravel()
         self.applied_wrench = f_applied
         force_on = t >= self.params.bias_window_s
 
@@ -362,19 +362,19 @@ class Pcac:
                 else:
                     v_ref = (offset - self._offset) / self.dt
                 self._offset = offset
-            x_des = self.x_init + Rt @ self._offset
-        e = np.concatenate((x_des - dyn.p, dyn.R @ pin.log3(dyn.R.T @ R_des)))
-        e = (e.reshape(2, 3) @ Rt).ravel()
+            x_des = self.x_init + Rt.dot(self._offset)
+        e = np.concatenate((x_des - dyn.p, dyn.R.dot(pin.log3(dyn.R.T.dot(R_des)))))
+        e = e.reshape(2, 3).dot(Rt).ravel()
         self.pose_error = e
 
         # Line 12: impedance (P, I, D) on the stiffness axes, damping on all.
-        v_task = ((J @ dq).reshape(2, 3) @ Rt).ravel()
+        v_task = J.dot(dq).reshape(2, 3).dot(Rt).ravel()
         if self._any_integral:
             self._e_int += e * self._KI_dt_mask
             f_task += self._KI * self._e_int
         f_task += self._K * e - self._D * v_task
         if self._wiggling:
-            ff = self._Lambda_task[:, 3:] @ dw_ref
+            ff = self._Lambda_task[:, 3:].dot(dw_ref)
             ff[3:] += self._D[3:] * w_ref
             f_task += ff * self._stiff_axes
         if v_ref is not None:
@@ -382,7 +382,7 @@ class Pcac:
         self.commanded_wrench = f_task
 
         # Line 13, with the nullspace posture term.
-        F = (f_task.reshape(2, 3) @ Rt.T).ravel()
+        F = f_task.reshape(2, 3).dot(Rt.T).ravel()
         tau_null = self._kn * (self._posture - q) - self._dn * dq
-        tau_user = dyn.eta + J.T @ (F - X @ tau_null) + tau_null
+        tau_user = dyn.eta + (F - X.dot(tau_null)).dot(J) + tau_null  # J^T (F - X tau_null)
         return self.limiter(tau_user, dyn.g)

@@ -21,21 +21,33 @@ class ControlError(RgcError):
     """A controller got or produced a non-finite number; nothing was sent to the robot."""
 
 
-try:  # numpy's own gufunc, without the wrapper's checks (a third of the cost at 6x6)
+try:  # numpy's own gufuncs, without the wrapper's checks (a third of the cost at 6x6)
     from numpy.linalg._umath_linalg import solve as _solve
-except ImportError:  # pragma: no cover - a numpy without it
-    _solve = np.linalg.solve
+    from numpy.linalg._umath_linalg import solve1 as _solve1
+except ImportError:  # pragma: no cover - a numpy without them
+    _solve = _solve1 = np.linalg.solve
 
 
 def solve(A: NDArray[np.float64], B: NDArray[np.float64]) -> NDArray[np.float64]:
-    """A^-1 B for a small, well-conditioned square A (the 1 kHz path)."""
+    """A^-1 B for a small, well-conditioned square A and a matrix B (the 1 kHz path)."""
     return _solve(A, B)
+
+
+def solve_vector(A: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.float64]:
+    """A^-1 b for a small, well-conditioned square A and a vector b (the 1 kHz path)."""
+    return _solve1(A, b)
 
 
 def check_state(state: RobotState) -> None:
     """Raise ControlError unless q, dq, the torques and the finger width are all finite."""
-    # One sum is non-finite iff some element is (inf - inf is nan): a cheap 1 kHz check.
-    total = state.q.sum() + state.dq.sum() + state.tau_measured.sum() + state.gripper_width
+    # One sum is non-finite iff some element is (inf - inf is nan): a cheap 1 kHz check
+    # (the sums of Python lists: a tenth of the cost of ndarray.sum at 7 elements).
+    total = (
+        sum(state.q.tolist())
+        + sum(state.dq.tolist())
+        + sum(state.tau_measured.tolist())
+        + state.gripper_width
+    )
     if math.isfinite(total):
         return
     for name in ("q", "dq", "tau_measured"):
@@ -62,12 +74,16 @@ class TorqueLimiter:
         self.tau_max = np.asarray(tau_max, dtype=float)
         self.step_max = rate_max * dt
         self.previous = np.zeros(7) if initial is None else np.asarray(initial, dtype=float)
+        # the bounds as arrays: a ufunc with an array operand skips the scalar's conversion
+        self._step_hi = np.full(self.tau_max.shape, self.step_max)
+        self._step_lo = -self._step_hi
+        self._tau_lo = -self.tau_max
 
     def __call__(self, tau_user: Vec, g: Vec) -> Vec:
         """Total torque g + tau_user after rate and magnitude limits; raises on non-finite."""
-        if not math.isfinite(tau_user.sum()):
+        if not math.isfinite(sum(tau_user.tolist())):
             raise ControlError(f"controller produced non-finite torques: {tau_user}")
-        delta = np.minimum(np.maximum(tau_user - self.previous, -self.step_max), self.step_max)
-        tau = np.minimum(np.maximum(g + self.previous + delta, -self.tau_max), self.tau_max)
+        delta = np.minimum(np.maximum(tau_user - self.previous, self._step_lo), self._step_hi)
+        tau = np.minimum(np.maximum(g + self.previous + delta, self._tau_lo), self.tau_max)
         self.previous = tau - g
         return tau

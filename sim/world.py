@@ -101,7 +101,15 @@ class SimRobot:
         self._vadr = np.array([m.joint(j).dofadr[0] for j in names.arm_joints])
         self._act = np.array([m.actuator(a).id for a in names.arm_actuators])
         self._finger_act = m.actuator(names.finger_actuator).id
+        # Views of the physics arrays (an MjData keeps its buffers for its life; the World's
+        # data is never replaced), indexed by slices where the addresses are contiguous: a
+        # MuJoCo array's attribute and fancy indexing cost a microsecond each, every cycle.
+        d = world.data
+        self._qpos, self._qvel, self._qfrc, self._ctrl = d.qpos, d.qvel, d.qfrc_actuator, d.ctrl
+        self._qi, self._vi, self._ai = (_index(a) for a in (self._qadr, self._vadr, self._act))
+        self._finger_q = tuple(int(a) for a in world._finger_qadr)
         self._limit = np.asarray(world.config.robot.arm.torque_limit)
+        self._neg_limit = -self._limit
         self._brake_torque = world.config.robot.arm.brake_torque
         self.controller: Controller | None = None
         self.tau_commanded = np.zeros(7)
@@ -127,22 +135,23 @@ class SimRobot:
 
     # -- the Robot protocol ------------------------------------------------------------------
     def state(self) -> RobotState:
-        d = self._w.data
-        q = d.qpos[self._qadr]  # indexing with an array: new arrays, safe to add to
-        tau = d.qfrc_actuator[self._vadr]
+        qpos = self._qpos
+        q = qpos[self._qi].copy()  # new arrays, safe to add to
+        tau = self._qfrc[self._vi].copy()
         if self._q_offset is not None:
             q += self._q_offset
         if self._tau_offset is not None:
             tau += self._tau_offset
         if self._tau_rms is not None:
             tau += self._tau_noise
+        a, b = self._finger_q
         return RobotState(
-            t=float(d.time),
+            t=float(self._w.data.time),
             q=q,
-            dq=d.qvel[self._vadr],
+            dq=self._qvel[self._vi].copy(),
             tau_measured=tau,
             tau_commanded=self.tau_commanded.copy(),
-            gripper_width=self._w._finger_width()[0],
+            gripper_width=float(qpos[a] + qpos[b]),  # as World._finger_width
         )
 
     def set_controller(self, controller: Controller | None) -> None:
@@ -177,15 +186,19 @@ class SimRobot:
                 seen, self._previous = (seen if self._previous is None else self._previous), seen
         if self.controller is not None:
             tau = np.asarray(self.controller.compute(seen), dtype=float)
-            if tau.shape != (7,) or not np.all(np.isfinite(tau)):
+            # a sum is non-finite if an element is (or if finite ones overflow: then look)
+            if tau.shape != (7,) or (
+                not math.isfinite(sum(tau.tolist())) and not np.all(np.isfinite(tau))
+            ):
                 self.set_controller(None)
                 raise RobotFault(f"controller commanded invalid torques {tau!r}; brakes engaged")
-            tau = np.clip(tau, -self._limit, self._limit)
+            tau = np.minimum(np.maximum(tau, self._neg_limit), self._limit)  # np.clip's result
         else:
             tau = self._zero
         self.tau_commanded = tau
-        d.ctrl[self._act] = self._lag(tau)
-        d.ctrl[self._finger_act] = w.gripper.update(TIMESTEP)
+        ctrl = self._ctrl
+        ctrl[self._ai] = self._lag(tau)
+        ctrl[self._finger_act] = w.gripper.update(TIMESTEP)
         mujoco.mj_step(w.model, d)
         self._cycles += 1
         self._draw_noise()
@@ -232,6 +245,14 @@ class SimRobot:
         self._noise_rng.bit_generator.state = mem.noise_rng
         self._previous = _copy_state(mem.previous)
         self._cycles = mem.cycles
+
+
+def _index(addresses: NDArray[np.int_]) -> slice | NDArray[np.int_]:
+    """``addresses`` as a slice where they are contiguous and increasing (a view, no copy)."""
+    first, n = int(addresses[0]), len(addresses)
+    if np.array_equal(addresses, np.arange(first, first + n)):
+        return slice(first, first + n)
+    return addresses
 
 
 def _copy_state(s: RobotState | None) -> RobotState | None:

@@ -75,18 +75,12 @@ class TaskBoardSensors:
 
         self._blue, self._red = qadr("button_blue"), qadr("button_red")
         self._cyl, self._lid = qadr("key_cylinder"), qadr("battery_lid")
-        free = [qadr(f"{b}_free") for b in FREE_BODIES]
-        self._pos_idx = np.array([[a, a + 1, a + 2] for a in free]).ravel()
-        self._key_quat = free[0] + 3
-        data = mujoco.MjData(model)
-        mujoco.mj_kinematics(model, data)
-        board = model.body("board").id
-        self._origin = data.xpos[board].copy()
-        self._rot = data.xmat[board].reshape(3, 3).copy()  # world_R_board
-        self._bx = tuple(float(v) for v in self._rot[:, 0])
-        self._bz = tuple(float(v) for v in self._rot[:, 2])
+        self._free = tuple(qadr(f"{b}_free") for b in FREE_BODIES)
+        self._key_quat = self._free[0] + 3
         frame = BoardFrame(model)
         self._frame = frame if frame.compliant else None
+        # world_R_board (row-major) and the origin: the placed pose, for a rigid mount
+        self._rot, self._origin = frame.compose(model.qpos0.tolist())
         self._button_thr = cfg.buttons.switch_travel
         self._key_thr = math.radians(cfg.keyhole.switch_angle_deg)
         self._lid_thr = math.radians(cfg.battery.lid.open_angle_deg)
@@ -110,23 +104,30 @@ class TaskBoardSensors:
 
     def positions(self, data: mujoco.MjData) -> np.ndarray:
         """Positions (m, board frame) of key tip, plug bottom, cell 1 and cell 2 centres, 4x3."""
-        if self._frame is not None:
-            self._follow_board(data)
-        p = data.qpos[self._pos_idx].reshape(4, 3)
-        return (p - self._origin) @ self._rot
+        return np.array(self._positions(data.qpos.tolist()))
 
-    def _follow_board(self, data: mujoco.MjData) -> None:
-        assert self._frame is not None
-        self._rot, self._origin = self._frame.rotation_position(data)
-        self._bx = tuple(float(v) for v in self._rot[:, 0])
-        self._bz = tuple(float(v) for v in self._rot[:, 2])
+    def _positions(self, q: list[float]) -> list[tuple[float, float, float]]:
+        if self._frame is not None:
+            self._rot, self._origin = self._frame.compose(q)
+        R, (ox, oy, oz) = self._rot, self._origin
+        out = []
+        for a in self._free:  # board_R_world (p - origin): the transpose's rows
+            x, y, z = q[a] - ox, q[a + 1] - oy, q[a + 2] - oz
+            out.append(
+                (
+                    R[0] * x + R[3] * y + R[6] * z,
+                    R[1] * x + R[4] * y + R[7] * z,
+                    R[2] * x + R[5] * y + R[8] * z,
+                )
+            )
+        return out
 
     def read(self, data: mujoco.MjData) -> BoardSwitches:
         """The switches now (from ``data.qpos``)."""
-        q = data.qpos
-        blue, red = -float(q[self._blue]), -float(q[self._red])
-        cyl, lid = float(q[self._cyl]), float(q[self._lid])
-        (key, plug, c1, c2) = self.positions(data).tolist()
+        q = data.qpos.tolist()
+        blue, red = -q[self._blue], -q[self._red]
+        cyl, lid = q[self._cyl], q[self._lid]
+        key, plug, c1, c2 = self._positions(q)
         kd = -key[2]
         kx, ky = self._keyhole
         inserted = kd >= self._inserted_depth and (
@@ -150,23 +151,26 @@ class TaskBoardSensors:
             key_depth_m=kd,
         )
 
-    def _key_in_holder(self, q: np.ndarray, tip: list[float]) -> bool:
+    def _key_in_holder(self, q: list[float], tip: tuple[float, float, float]) -> bool:
         if math.dist(tip, self._holder) > self._holder_tol:
             return False
-        w, x, y, z = q[self._key_quat : self._key_quat + 4].tolist()
+        w, x, y, z = q[self._key_quat : self._key_quat + 4]
         key_x = (1 - 2 * (y * y + z * z), 2 * (x * y + w * z), 2 * (x * z - w * y))
         key_z = (2 * (x * z + w * y), 2 * (y * z - w * x), 1 - 2 * (x * x + y * y))
-        up = sum(a * b for a, b in zip(key_z, self._bz, strict=True))
-        along = abs(sum(a * b for a, b in zip(key_x, self._bx, strict=True)))
+        R = self._rot  # the board's x and z axes in the world: its columns 0 and 2
+        up = key_z[0] * R[2] + key_z[1] * R[5] + key_z[2] * R[8]
+        along = abs(key_x[0] * R[0] + key_x[1] * R[3] + key_x[2] * R[6])
         return up >= self._cos_holder and along >= self._cos_holder
 
-    def _seated(self, p: list[float], floor: tuple[float, float, float]) -> bool:
+    def _seated(self, p: tuple[float, float, float], floor: tuple[float, float, float]) -> bool:
         return (
             abs(p[2] - floor[2]) <= self._seat_depth
             and math.hypot(p[0] - floor[0], p[1] - floor[1]) <= self._seat_lateral
         )
 
-    def _in_hole(self, c: list[float], holes: tuple[tuple[float, float], ...]) -> bool:
+    def _in_hole(
+        self, c: tuple[float, float, float], holes: tuple[tuple[float, float], ...]
+    ) -> bool:
         if c[2] > self._cell_bottom_max:
             return False
         tol = self._hole_tol
