@@ -3,7 +3,9 @@ controller against the bare physics step, IK time, and planning time over random
 
 Same scene for all: the whole cell with the task board (seed 0). The figure of merit is each
 controller's time per 1 kHz call divided by the bare physics step (target <= 1x), and the
-median planning time (target <= 100 ms). Prints a table, or one JSON object with ``--json``.
+median planning time (target <= 100 ms). IK is timed as configured (the closed form on the
+Panda, control.analytic_ik) and with the damped least squares alone, on the same goals.
+Prints a table, or one JSON object with ``--json``.
 
     python benchmarks/control_loop.py [--seconds 2] [--queries 50] [--json]
 """
@@ -11,6 +13,7 @@ median planning time (target <= 100 ms). Prints a table, or one JSON object with
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import time
 
@@ -95,12 +98,16 @@ def measure(seconds: float, queries: int, seed: int) -> dict[str, float]:
             if not checker.in_collision(q) and model.fk(q)[2, 3] > 0.1:
                 return q
 
-    ik_ms, plan_ms, failures = [], [], 0
+    ik_ms, dls_ms, plan_ms, failures = [], [], [], 0
+    least_squares = dataclasses.replace(cfg.ik, q7_samples=0)  # no closed form
     for _ in range(queries):
         goal = model.fk(free_q())
         t = time.perf_counter()
-        solve_ik(model, goal, model.home_q, cfg.ik, rng=rng)
+        solve_ik(model, goal, model.home_q, cfg.ik, rng=np.random.default_rng(0))
         ik_ms.append((time.perf_counter() - t) * 1e3)
+        t = time.perf_counter()
+        solve_ik(model, goal, model.home_q, least_squares, rng=np.random.default_rng(0))
+        dls_ms.append((time.perf_counter() - t) * 1e3)
     for i in range(queries):
         try:
             path = planner.plan(free_q(), free_q(), seed=i)
@@ -118,6 +125,8 @@ def measure(seconds: float, queries: int, seed: int) -> dict[str, float]:
         "jtc_compute_ratio": per_jtc / bare,
         "ik_median_ms": float(np.median(ik_ms)),
         "ik_p95_ms": float(np.percentile(ik_ms, 95)),
+        "ik_least_squares_median_ms": float(np.median(dls_ms)),
+        "ik_least_squares_p95_ms": float(np.percentile(dls_ms, 95)),
         "planning_median_ms": float(np.median(plan_ms)) if plan_ms else float("nan"),
         "planning_p95_ms": float(np.percentile(plan_ms, 95)) if plan_ms else float("nan"),
         "planning_failures": float(failures),
@@ -149,7 +158,8 @@ def main() -> None:
     )
     print(
         f"  IK ({args.queries} random poses)          median {r['ik_median_ms']:.1f} ms,"
-        f" p95 {r['ik_p95_ms']:.1f} ms"
+        f" p95 {r['ik_p95_ms']:.1f} ms (least squares alone: median"
+        f" {r['ik_least_squares_median_ms']:.1f} ms, p95 {r['ik_least_squares_p95_ms']:.1f} ms)"
     )
     print(
         f"  planning ({args.queries} random queries)  median {r['planning_median_ms']:.1f} ms,"

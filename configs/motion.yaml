@@ -27,6 +27,10 @@ ik:
   rotation_tolerance: 1.0e-4   # rad
   joint_limit_margin: 0.01     # rad kept from every joint limit
   damping: 1.0e-6
+  # Where none of the seeds converged, a Franka arm gets the closed form (control.analytic_ik)
+  # before the extra seeds: the present q7, then this many q7 values across joint 7's range
+  # (0.1 rad apart at 60; about 1 ms a goal); 0: none.
+  q7_samples: 60
 planner:
   timeout: 2.0              # s
   range: 0.3                # rad, RRT-Connect's step

@@ -2,9 +2,18 @@
 
 Damped least squares on the SE(3) error (Pinocchio's log6 in the hand frame, with its Jacobian
 Jlog6), from several seeds: the current configuration, the home posture, then random ones
-drawn with a seeded generator (more of them, up to ``extra_seeds``, while none converged).
-Every converged solution is kept and the one nearest the current configuration wins. A goal
-that no seed reaches fails with a reason that says how far off the best attempt stayed.
+drawn with a seeded generator. Every converged solution is kept and the one nearest the current
+configuration wins. Where none of the seeds converged (or ``accept`` refused all it found), a
+Franka arm gets the closed form's solutions next (control.analytic_ik: a sweep of q7, nearest
+the current configuration first, the first that ``accept`` takes), in a millisecond; then, or
+on another arm, more random seeds, up to ``extra_seeds``. A goal that no seed reaches fails
+with a reason that says how far off the best attempt stayed.
+
+Why the closed form is not first: with it first (and the least squares from the current
+configuration competing on distance), 16 and 14 of 24 boards were solved against 18 of 24
+(``rgc bench --runs 24 --seed-base 9300``): the nearest of all solutions often lies at a
+joint limit (joint 6 at 3.74 rad for the touches of seed 9313), where the next motion has no
+room, and the trees were tuned on the least squares' choices.
 
 The iteration measures its errors in plain Python (``math.hypot``), not with
 ``np.linalg.norm``: numpy computes a norm with BLAS and lets go of the GIL for it, and a thread
@@ -25,8 +34,10 @@ import pinocchio as pin
 from numpy.typing import NDArray
 
 from configs.errors import InputError
+from control.analytic_ik import franka_ik
 from control.model import N_ARM, RobotModel
 from control.motion_config import IkParams
+from control.saturation import solve_vector
 
 Vec = NDArray[np.float64]
 PANDA_REACH = 0.855  # m from joint 2 to the flange, for the error message
@@ -38,7 +49,8 @@ class IkError(InputError):
 
 @dataclass(frozen=True)
 class IkSolution:
-    """A solution: joint positions (rad), residual errors (m, rad), iterations used."""
+    """A solution: joint positions (rad), residual errors (m, rad), iterations used (0: the
+    closed form's)."""
 
     q: Vec
     position_error: float
@@ -65,12 +77,12 @@ def _solve_from(
         if e_pos < p.position_tolerance and e_rot < p.rotation_tolerance:
             return IkSolution(q[:N_ARM].copy(), e_pos, e_rot, it)
         J = pin.computeFrameJacobian(m, d, q, fid, pin.LOCAL)[:, :N_ARM]
-        J = -pin.Jlog6(iMd.inverse()) @ J
+        J = (-pin.Jlog6(iMd.inverse())).dot(J)
         # Levenberg-Marquardt-like damping grows with the error (robust far from the goal).
-        A = J @ J.T + (lam + 1e-3 * float(err @ err)) * eye6
-        dq = -J.T @ np.linalg.solve(A, err)
-        step = min(1.0, 0.5 / max(float(np.abs(dq).max()), 1e-12))  # at most 0.5 rad per step
-        q[:N_ARM] = np.clip(q[:N_ARM] + step * dq, lo, hi)
+        A = J.dot(J.T) + (lam + 1e-3 * float(err.dot(err))) * eye6
+        dq = -solve_vector(A, err).dot(J)  # -J^T A^-1 err
+        step = min(1.0, 0.5 / max(max(map(abs, dq.tolist())), 1e-12))  # at most 0.5 rad a step
+        q[:N_ARM] = np.minimum(np.maximum(q[:N_ARM] + step * dq, lo), hi)  # np.clip's result
     return IkSolution(q[:N_ARM].copy(), e_pos, e_rot, p.max_iterations)
 
 
@@ -92,17 +104,17 @@ def solve_ik(
     base_T_goal = np.asarray(base_T_goal, dtype=float)
     if base_T_goal.shape != (4, 4) or not np.all(np.isfinite(base_T_goal)):
         raise IkError("the IK goal must be a finite 4x4 pose")
+    found: list[IkSolution] = []
     goal = pin.SE3(base_T_goal[:3, :3], base_T_goal[:3, 3])
     rng = rng if rng is not None else np.random.default_rng(0)
     lo = model.q_lower + params.joint_limit_margin
     hi = model.q_upper - params.joint_limit_margin
     seeds = [np.clip(q_current, lo, hi), np.clip(model.home_q, lo, hi)]
-    found: list[IkSolution] = []
     best: IkSolution | None = None
-    tried = 0
-    refused = 0
-    while tried < params.seeds or (not found and tried < params.seeds + params.extra_seeds):
-        seed = seeds[tried] if tried < len(seeds) else rng.uniform(lo, hi)
+    tried = refused = 0
+
+    def attempt(seed: Vec) -> None:
+        nonlocal best, tried, refused
         tried += 1
         sol = _solve_from(model, goal, seed, params, lo, hi)
         if sol.position_error < params.position_tolerance and (
@@ -114,6 +126,23 @@ def solve_ik(
                 refused += 1
         elif best is None or sol.position_error < best.position_error:
             best = sol
+
+    for i in range(params.seeds):
+        attempt(seeds[i] if i < len(seeds) else rng.uniform(lo, hi))
+    closed_form = franka_ik(model) if params.q7_samples and not found else None
+    if closed_form is not None:  # none reached it, or all were refused: the closed form next
+        hit = closed_form.solve(
+            base_T_goal,
+            q_current,
+            params.q7_samples,
+            params.joint_limit_margin,
+            (params.position_tolerance, params.rotation_tolerance),
+            accept,
+        )
+        if hit is not None:
+            return IkSolution(hit[0], hit[1], hit[2], iterations=0)
+    while not found and tried < params.seeds + params.extra_seeds:
+        attempt(rng.uniform(lo, hi) if tried >= len(seeds) else seeds[tried])
     if found:
         return min(found, key=lambda s: float(np.linalg.norm(s.q - q_current)))
     if refused or best is None:

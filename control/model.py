@@ -25,6 +25,7 @@ from control.robot_config import ArmConfig, load_robot_config
 
 Vec = NDArray[np.float64]
 Mat = NDArray[np.float64]
+PANDA_FLANGE = "panda_link8"  # the flange frame of example-robot-data's Panda
 
 
 @dataclass(slots=True)
@@ -64,6 +65,7 @@ class RobotModel:
         description: the description the model was built from, None for the Panda.
         urdf: the Panda's URDF file; None for a described robot.
         n_fingers: the model's finger joints after the arm's 7 (2 for the Panda, else 0).
+        ee_frame, flange_frame: the ids of the TCP's frame and the flange's.
         q_lower, q_upper: joint position limits, rad.
         v_max: joint velocity limits, rad/s.
         a_max, j_max: joint acceleration (rad/s^2) and jerk (rad/s^3) limits.
@@ -89,6 +91,9 @@ class RobotModel:
         self.model.armature[:N_ARM] = self.arm.armature
         self.data = self.model.createData()
         self.ee_frame = self.model.getFrameId(EE_FRAME)
+        self.flange_frame = self.model.getFrameId(
+            PANDA_FLANGE if description is None else description.flange_frame
+        )
         self.q_lower = self.model.lowerPositionLimit[:N_ARM].copy()
         self.q_upper = self.model.upperPositionLimit[:N_ARM].copy()
         self.v_max = self.model.velocityLimit[:N_ARM].copy()

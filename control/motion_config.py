@@ -40,6 +40,9 @@ class IkParams:
     rotation_tolerance: float = field(default=1e-4, metadata=bounds(lo=0.0, open_lo=True))
     joint_limit_margin: float = field(default=0.01, metadata=bounds(lo=0.0))
     damping: float = field(default=1e-6, metadata=bounds(lo=0.0))
+    #: q7 values the closed form sweeps on a Franka arm where the seeds found nothing
+    #: (control.analytic_ik); 0: none, damped least squares only
+    q7_samples: int = field(default=60, metadata=bounds(lo=0, hi=10000))
 
 
 @dataclass(frozen=True)

@@ -36,7 +36,7 @@ from configs.assets import PandaDescription, panda_description
 from configs.errors import InputError
 from control.description import DescriptionError
 from control.environment import EnvironmentConfig, ShapeConfig, attached_shapes, obstacle_poses
-from control.model import N_ARM, RobotModel
+from control.model import N_ARM, PANDA_FLANGE, RobotModel
 from control.motion_config import PlannerParams, TrajectoryParams
 from control.trajectory import JointTrajectory, plan_trajectory
 
@@ -105,7 +105,6 @@ def _panda_collision_model(m: pin.Model, panda: PandaDescription) -> pin.Geometr
 #: the Panda's arm links, whose shapes go on a described model's links of the same name less
 #: the prefix; every other shape of the Panda (the hand, the fingers) rides on the flange
 PANDA_ARM_LINKS = tuple(f"panda_link{i}" for i in range(8))
-PANDA_FLANGE = "panda_link8"
 
 
 @cache

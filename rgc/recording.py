@@ -26,6 +26,7 @@ from control.pcac import Pcac
 from control.pcac_config import AXES
 from control.transforms import R_to_quat
 from perception.interfaces import BoardEstimate, RgbdFrame
+from rgc import skill_time
 from rgc.backend import SimCell
 from rgc.listener import RunListener
 from rgc.report import RunReport
@@ -36,7 +37,8 @@ _EVERY_TICKS = 4  # log the 3-D scene at 25 Hz of simulated time
 
 def blueprint() -> rrb.Blueprint:
     """The 3-D scene over the wrench and gripper plots on the left; the wrist camera, the tree
-    with its statuses and the log (skills, judge, run) on the right."""
+    with its statuses (and, in a tab, where the trial's time went, logged at the end) and the
+    log (skills, judge, run) on the right."""
     return rrb.Blueprint(
         rrb.Horizontal(
             rrb.Vertical(
@@ -50,7 +52,10 @@ def blueprint() -> rrb.Blueprint:
             ),
             rrb.Vertical(
                 rrb.Spatial2DView(name="wrist camera", origin="world/camera"),
-                rrb.TextDocumentView(name="tree", origin="tree"),
+                rrb.Tabs(
+                    rrb.TextDocumentView(name="tree", origin="tree"),
+                    rrb.TextDocumentView(name="trial time by skill", origin="time"),
+                ),
                 rrb.TextLogView(name="skills and judge", origin="log"),
                 row_shares=[2, 3, 2],
             ),
@@ -139,6 +144,11 @@ class Recorder(RunListener):
             "" if failure is None else f"; failed in {failure.skill}: {failure.reason}"
         )
         self.rec.log("log/run", rr.TextLog(text, level="INFO" if failure is None else "ERROR"))
+        breakdown = skill_time.markdown(skill_time.trial_time([report]).to_json(), limit=40)
+        self.rec.log(
+            "time",
+            rr.TextDocument("\n".join(breakdown), media_type=rr.MediaType.MARKDOWN),
+        )
         self.rec.flush()
         self.rec.disconnect()
 

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from typing import Any
 
+from rgc import skill_time
 from rgc.trials.summary import PAPER_TABLE_I, PAPER_TABLE_II, TASKS
 
 DASH = "–"
@@ -97,6 +98,8 @@ def render(s: dict[str, Any], figures: dict[str, str]) -> str:
         )
     lines += ["", _figure(figures, "success", "success per task"),
               _figure(figures, "trial_time", "trial time")]  # fmt: skip
+    if s.get("trial_time"):
+        lines += ["", "## Where the trial time goes", "", *skill_time.markdown(s["trial_time"])]
     lines += [
         "",
         "## Table I: board pose error (Board Detector, eq. (1))",

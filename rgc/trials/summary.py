@@ -15,6 +15,7 @@ from collections.abc import Sequence
 from typing import Any
 
 from rgc.report import RunReport
+from rgc.skill_time import trial_time
 from rgc.trials.recovery import recoveries, searches
 
 Report = RunReport
@@ -241,6 +242,7 @@ def summarize(reports: Sequence[Report], **about: Any) -> dict[str, Any]:
         "complete_trials": sum(bool(r.judge.stopped) for r in reports),
         "failed_seeds": [r.seed for r in reports if r.status != "SUCCESS"],
         "table_ii": table_ii(reports),
+        "trial_time": trial_time(reports).to_json(),
         "table_i": table_i(reports),
         "retry_adapt": retry_adapt(reports),
         "searches": searches(reports),

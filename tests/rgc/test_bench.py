@@ -104,6 +104,12 @@ def test_a_two_run_bench_writes_tables_that_count_the_reports(key_bench: Path) -
     t1 = s["table_i"]["trans_mm"]
     assert f"{t1['mean']:.2f} ± {t1['std']:.2f}" in md
     assert "![success per task](success.png)" in md and "All: 3, 4." in md
+    # where the trial time goes: each run's skills inside its trial, in summary.md too
+    tt = s["trial_time"]
+    assert tt["runs"] == sum(r["judge"]["started"] for r in runs) > 0
+    assert any(row["name"].startswith("key/") for row in tt["skills"])
+    assert 0.5 < sum(row["share"] for row in tt["skills"]) <= 1.0 + 1e-9
+    assert "## Where the trial time goes" in md
 
 
 def test_the_same_seeds_give_the_same_reports_on_one_and_two_workers(

@@ -53,7 +53,7 @@ def test_a_recorded_run_holds_robot_camera_wrench_gripper_and_tree(
     assert {"/world/camera/rgb", "/world/camera/depth", "/world/board_detected"} <= entities
     assert "/world/camera/rgb/sift_inliers" in entities
     assert "/wrench/estimated/z" in entities and "/wrench/desired/z" in entities
-    assert {"/tree", "/state/gripper_width", "/log/judge", "/log/run"} <= entities
+    assert {"/tree", "/state/gripper_width", "/log/judge", "/log/run", "/time"} <= entities
     # the board belief after each update: the camera's, then the touch fit
     assert "/world/board_estimate" in entities
 
@@ -103,6 +103,7 @@ def test_the_saved_blueprint_shows_tree_gripper_and_every_log(
         ("TimeSeries", "wrench"),
         ("TimeSeries", "state"),
         ("TextDocument", "tree"),
+        ("TextDocument", "time"),
         ("TextLog", "log"),
     } == views
     assert contents == {"$origin/**"}  # the log view takes log/skills/<node> and below
