@@ -62,17 +62,12 @@ def franka_ik(model: RobotModel) -> FrankaIk | None:
     return _CACHE[model]
 
 
-def _flange_pose(model: RobotModel, q: Vec) -> Mat:
-    model.load(q, 0.08)
-    pin.framesForwardKinematics(model.model, model.data, model._q)
-    return np.asarray(model.data.oMf[model.flange_frame].homogeneous)
-
-
 def _is_franka(model: RobotModel) -> bool:
     rng = np.random.default_rng(0)
+    lo, hi = np.maximum(model.q_lower, -np.pi), np.minimum(model.q_upper, np.pi)
     for _ in range(_CHECKS):
-        q = rng.uniform(model.q_lower, model.q_upper)
-        ours = _flange_pose(model, q)
+        q = rng.uniform(lo, hi)
+        ours = model.frame_pose(q, model.flange_frame)
         theirs = frankik.fk(q) @ np.linalg.inv(_FRANKIK_HAND)
         if not np.allclose(ours, theirs, rtol=0.0, atol=_CHECK_TOL):
             return False
@@ -89,7 +84,7 @@ class FrankaIk:
     def __init__(self, model: RobotModel) -> None:
         self.model = model
         # the model's TCP in its flange frame (rigid): frankik solves for the flange
-        flange = _flange_pose(model, model.home_q)
+        flange = model.frame_pose(model.home_q, model.flange_frame)
         ee = model.fk(model.home_q)
         self._ee_T_flange = np.linalg.inv(np.linalg.inv(flange) @ ee)
         # frankik drops solutions outside its own limit boxes (the Panda's or the FR3's); where

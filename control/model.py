@@ -12,6 +12,7 @@ the base frame.
 
 from __future__ import annotations
 
+import threading
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -45,6 +46,16 @@ class Dynamics:
     J: Mat
     g: Vec
     eta: Vec
+
+
+class _Scratch(threading.local):
+    """One thread's Pinocchio data and configuration buffers of a model (built on first use
+    in each thread)."""
+
+    def __init__(self, model: pin.Model) -> None:
+        self.data = model.createData()
+        self.q = pin.neutral(model)
+        self.v = np.zeros(model.nv)
 
 
 class RobotModel:
@@ -89,7 +100,7 @@ class RobotModel:
             self.model = build_model(description)
         self.n_fingers = self.model.nq - N_ARM
         self.model.armature[:N_ARM] = self.arm.armature
-        self.data = self.model.createData()
+        self._scratch = _Scratch(self.model)
         self.ee_frame = self.model.getFrameId(EE_FRAME)
         self.flange_frame = self.model.getFrameId(
             PANDA_FLANGE if description is None else description.flange_frame
@@ -101,34 +112,51 @@ class RobotModel:
         self.j_max = np.asarray(self.arm.jerk_limit)
         self.tau_max = self.model.effortLimit[:N_ARM].copy()
         self.home_q = np.asarray(self.arm.home_q)
-        self._q = pin.neutral(self.model)
-        self._v = np.zeros(self.model.nv)
-        self._T = np.eye(4)
+
+    # Each thread computes in a Data of its own: on a real robot the 1 kHz loop's controllers
+    # and the tree's IK and FK use this model at the same time (tests/control/test_model.py).
+    @property
+    def data(self) -> pin.Data:
+        """This thread's Pinocchio data (the results of this thread's last computation)."""
+        return self._scratch.data
+
+    @property
+    def _q(self) -> Vec:
+        return self._scratch.q
+
+    @property
+    def _v(self) -> Vec:
+        return self._scratch.v
 
     def load(self, q: Vec, width: float, dq: Vec | None = None) -> tuple[Vec, Vec]:
         """Write the arm state into the model's full configuration and velocity (the fingers at
         ``width`` m apart, where the model has them).
 
-        Returns the model's own q and v arrays (reused: read them, do not keep them).
+        Returns this thread's q and v arrays of the model (reused: read them, do not keep
+        them).
         """
-        self._q[:N_ARM] = q
+        s = self._scratch
+        s.q[:N_ARM] = q
         if self.n_fingers:
-            self._q[N_ARM:] = 0.5 * width
+            s.q[N_ARM:] = 0.5 * width
         if dq is not None:
-            self._v[:N_ARM] = dq
-        return self._q, self._v
+            s.v[:N_ARM] = dq
+        return s.q, s.v
 
-    def _ee_pose(self) -> Mat:
-        oMf = self.data.oMf[self.ee_frame]
-        self._T[:3, :3] = oMf.rotation
-        self._T[:3, 3] = oMf.translation
-        return self._T.copy()
+    def frame_pose(self, q: Vec, frame: int, width: float = 0.08) -> Mat:
+        """``base_T_frame`` of the model's frame ``frame`` (an id) at joint positions ``q``."""
+        q_full, _ = self.load(q, width)
+        d = self.data
+        pin.framesForwardKinematics(self.model, d, q_full)
+        oMf = d.oMf[frame]
+        T = np.eye(4)
+        T[:3, :3] = oMf.rotation
+        T[:3, 3] = oMf.translation
+        return T
 
     def fk(self, q: Vec, width: float = 0.08) -> Mat:
         """``base_T_ee`` at joint positions ``q`` (rad)."""
-        self.load(q, width)
-        pin.framesForwardKinematics(self.model, self.data, self._q)
-        return self._ee_pose()
+        return self.frame_pose(q, self.ee_frame, width)
 
     def gravity(self, q: Vec, width: float = 0.08) -> Vec:
         """g(q), Nm."""
@@ -162,14 +190,15 @@ class RobotModel:
         The returned arrays are new each call (safe to keep); no mass matrix here, see
         ``mass_matrix``.
         """
-        m, d, fid = self.model, self.data, self.ee_frame
-        self.load(q, width, dq)
-        pin.forwardKinematics(m, d, self._q, self._v)
-        pin.computeJointJacobians(m, d, self._q)
+        m, fid = self.model, self.ee_frame
+        q_full, v = self.load(q, width, dq)
+        d = self._scratch.data
+        pin.forwardKinematics(m, d, q_full, v)
+        pin.computeJointJacobians(m, d, q_full)
         oMf = pin.updateFramePlacement(m, d, fid)
         J = pin.getFrameJacobian(m, d, fid, pin.LOCAL_WORLD_ALIGNED)[:, :N_ARM]
-        nle = pin.nonLinearEffects(m, d, self._q, self._v)[:N_ARM]
-        g = pin.computeGeneralizedGravity(m, d, self._q)[:N_ARM]
+        nle = pin.nonLinearEffects(m, d, q_full, v)[:N_ARM]
+        g = pin.computeGeneralizedGravity(m, d, q_full)[:N_ARM]
         return Dynamics(p=oMf.translation, R=oMf.rotation, J=J, g=g, eta=nle - g)
 
     def within_limits(self, q: Vec, margin: float = 0.0) -> bool:

@@ -5,11 +5,12 @@ The trial is the judge's: from the blue button's latch to the stop (to the run's
 did not stop). A skill that started before the trial (the localization) counts only its part
 inside it; a node around other nodes (Algorithm 1's retry decorator) counts only its own time
 between theirs. A node's record keeps its last attempt, so a retry decorator's own time is its
-children's earlier attempts: what the retries cost. Skill nodes are grouped by their name without the ``#n`` of a repeated node (a
-fallback's second pick), so the median is over the runs in which the skill ran at all. The
-shares are of the summed trial times, so the skills that a few long runs spend their time in
-weigh as they should. In a tree without Parallel nodes (the shipped ones) skills never
-overlap, so the shares add up to the trial time less what ran between skills.
+children's earlier attempts: what the retries cost. Skill nodes are grouped by their name
+without the ``#n`` of a repeated node (a fallback's second pick), so the median is over the
+runs in which the skill ran at all. The shares are of the summed trial times, so the skills
+that a few long runs spend their time in weigh as they should. In a tree without Parallel nodes
+(the shipped ones) skills never overlap, so the shares add up to the trial time less what ran
+between skills.
 """
 
 from __future__ import annotations
