@@ -223,12 +223,22 @@ def test_rgc_run_on_the_robot_locates_the_board_in_a_recording(sim, tmp_path, mo
     # the arm over the board first, slowly: the run's own move there is then a short one (on
     # these 2 cores the loop can fall to 300 Hz, and a long joint motion under the per-joint
     # damping then oscillates into the velocity guard; test_a_joint_motion_reaches_its_goal
-    # covers the motion itself)
-    from control.ik import solve_ik
+    # covers the motion itself). Of the arm's ways to hold the hand there, one with joints 1
+    # and 3 well out of line (|q2| >= 0.3): the nearest ones have q2 = 0.1, where the per-joint
+    # damping's counter-rotation of the two, under franka-sim's loop delay, held the hand in
+    # 2 of 3 runs and oscillated into joint 3's velocity limit in the third (README: Running on
+    # a real Franka); the run's IK then stays in that way, nearest the present configuration.
+    from control.analytic_ik import franka_ik
 
     overhead = load_detector_config().overhead.T
-    ik = load_motion_config().ik
-    move_slowly(sim.host, lambda model, q: solve_ik(model, overhead, q, ik).q, softer=4.0)
+
+    def out_of_line(model, q):
+        closed_form = franka_ik(model)
+        assert closed_form is not None, "franka-sim's FR3 has a Franka's kinematics"
+        ways = closed_form.candidates(overhead, model.home_q, 60, 0.05, (1e-5, 1e-4))
+        return next(c for c, _, _ in ways if abs(c[1]) >= 0.3)
+
+    move_slowly(sim.host, out_of_line, softer=4.0)
     report = tmp_path / "report.json"
     done = subprocess.run(
         [
