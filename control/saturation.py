@@ -41,7 +41,7 @@ def solve_vector(A: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.f
 def check_state(state: RobotState) -> None:
     """Raise ControlError unless q, dq, the torques and the finger width are all finite."""
     # One sum is non-finite iff some element is (inf - inf is nan): a cheap 1 kHz check
-    # (the sums of Python lists: a tenth of the cost of ndarray.sum at 7 elements).
+    # (the sums of Python lists: a sixth of the cost of ndarray.sum at 7 elements).
     total = (
         sum(state.q.tolist())
         + sum(state.dq.tolist())
