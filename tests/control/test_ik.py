@@ -2,10 +2,14 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
+import pinocchio as pin
 import pytest
 
-from control.ik import IkError, solve_ik
+import control.ik as ik_module
+from control.ik import IkError, _solve_from, solve_ik
 from control.model import RobotModel
 from control.motion_config import load_motion_config
 from control.transforms import rotation_angle
@@ -66,3 +70,26 @@ def test_refused_solutions_make_ik_look_further(model) -> None:
     assert np.linalg.norm(model.fk(other.q)[:3, 3] - goal[:3, 3]) < 1e-4
     with pytest.raises(IkError, match="refused"):
         solve_ik(model, goal, q_now, params, accept=lambda q: False)
+
+
+def test_a_seed_stuck_short_of_the_goal_is_given_up_and_would_not_have_moved(model) -> None:
+    # From this seed the iteration stops 0.12 m short (a local minimum) and moves no joint by
+    # 1e-12 rad for 20 iterations: it is given up there; run on, it would not have moved.
+    params = load_motion_config().ik
+    lo = model.q_lower + params.joint_limit_margin
+    hi = model.q_upper - params.joint_limit_margin
+    goal_T = model.fk(model.home_q + np.array([0.3, 0.2, 0.0, 0.3, 0.0, 0.2, 0.0]))
+    goal = pin.SE3(goal_T[:3, :3], goal_T[:3, 3])
+    seed = np.array([-1.965, 0.822, -2.231, -1.895, 0.097, 1.607, 0.501])
+    stuck = _solve_from(model, goal, seed, params, lo, hi)
+    assert stuck.iterations < params.max_iterations
+    assert stuck.position_error > 0.1
+    on = dataclasses.replace(params, max_iterations=stuck.iterations + 200)
+    ik_module._STUCK_ITERATIONS, keep = 10**9, ik_module._STUCK_ITERATIONS  # no giving up
+    try:
+        longer = _solve_from(model, goal, seed, on, lo, hi)
+    finally:
+        ik_module._STUCK_ITERATIONS = keep
+    assert longer.iterations == on.max_iterations
+    assert np.abs(longer.q - stuck.q).max() < 1e-9
+    assert longer.position_error == pytest.approx(stuck.position_error, abs=1e-9)
