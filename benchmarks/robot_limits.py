@@ -1,0 +1,135 @@
+"""Whether a whole-board run stays within Franka's published limits (issue 15's check).
+
+Runs ``rgc run`` in this process and records, at every 1 kHz cycle a controller runs, what the
+controller saw and commanded: the joint velocities (the encoders' dq), their change per cycle
+(the joint accelerations), the commanded torques, and the change per cycle of their
+gravity-free part (what libfranka rate-limits: a Franka adds gravity itself; the gravity is the
+controllers' model's at the measured q). Prints, per joint, the largest of each against the
+limits (velocity and torque: the model's URDF; acceleration, jerk-free torque rate:
+configs/robot.yaml), the 99.9th percentile, and the cycles past a limit. The accelerations
+include the impacts of contacts (a button's stop, a part seating), which no command asked for:
+the percentile tells them from a motion's.
+
+    python benchmarks/robot_limits.py [--seed 424242] [--tree rgc:taskboard.yaml]
+                                      [--faults real] [--json]
+"""
+
+from __future__ import annotations
+
+import argparse
+import io
+import json
+from typing import Any
+
+import sim
+
+# isort: split
+import numpy as np
+
+import sim.world
+from control.model import RobotModel
+from rgc.runner import RunOptions, run_tree
+from sim.faults import draw_faults, load_fault_profile
+from sim.physics import TIMESTEP
+from trees.paths import resolve_tree
+
+
+class _Recorder:
+    """Wraps a controller: keeps (dq, tau, tau - g) of each cycle it computes."""
+
+    def __init__(self, controller: Any, model: RobotModel, rows: list[list[np.ndarray]]) -> None:
+        self.controller = controller
+        self.model = model
+        self.run: list[np.ndarray] = []
+        rows.append(self.run)
+
+    def compute(self, state: Any) -> np.ndarray:
+        tau = np.asarray(self.controller.compute(state), dtype=float)
+        g = self.model.gravity(state.q, state.gripper_width)
+        self.run.append(np.concatenate(((state.t,), state.dq, tau, tau - g)))
+        return tau
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self.controller, name)
+
+
+def measure(seed: int, tree: str, faults: str) -> dict[str, Any]:
+    model = RobotModel()
+    runs: list[list[np.ndarray]] = []
+    robot_cls = sim.world.SimRobot
+    set_controller = robot_cls.set_controller
+
+    def recording_set(self: Any, controller: Any) -> None:
+        wrapped = None if controller is None else _Recorder(controller, model, runs)
+        set_controller(self, wrapped)
+
+    robot_cls.set_controller = recording_set
+    options = RunOptions(
+        seed=seed,
+        quiet=True,
+        out=io.StringIO(),
+        faults=draw_faults(load_fault_profile(faults), seed),
+        profile=faults,
+    )
+    report = run_tree(resolve_tree(tree), options)
+    robot_cls.set_controller = set_controller
+    # one stream of cycles, differences only between consecutive ones: a controller hands
+    # over to the next in the same cycle, the brakes leave a gap
+    rows = np.array([r for run in runs for r in run])
+    t, dq, tau, tau_free = rows[:, 0], rows[:, 1:8], rows[:, 8:15], rows[:, 15:]
+    next_cycle = np.abs(np.diff(t) - TIMESTEP) < TIMESTEP / 2
+    ddq = (np.diff(dq, axis=0) / TIMESTEP)[next_cycle]
+    rate = (np.diff(tau_free, axis=0) / TIMESTEP)[next_cycle]
+    arm = model.arm
+    limits = {
+        "joint velocity [rad/s]": (dq, model.v_max),
+        "joint acceleration [rad/s^2]": (ddq, np.asarray(arm.acceleration_limit)),
+        "commanded torque [Nm]": (tau, model.tau_max),
+        "gravity-free torque rate [Nm/s]": (rate, np.full(7, arm.torque_rate_limit)),
+    }
+    out: dict[str, Any] = {
+        "seed": seed,
+        "tree": tree,
+        "faults": faults,
+        "status": report.status,
+        "cycles": len(rows),
+    }
+    for name, (values, limit) in limits.items():
+        peak = np.abs(values).max(axis=0)
+        out[name] = {
+            "limit": limit.tolist(),
+            "max": peak.tolist(),
+            "p99.9": np.percentile(np.abs(values), 99.9, axis=0).tolist(),
+            "max_over_limit": float((peak / limit).max()),
+            "cycles_past": int((np.abs(values) > limit * (1 + 1e-9)).any(axis=1).sum()),
+        }
+    return out
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--seed", type=int, default=424242)
+    parser.add_argument("--tree", default="rgc:taskboard.yaml")
+    parser.add_argument("--faults", default="real")
+    parser.add_argument("--json", action="store_true")
+    args = parser.parse_args()
+    r = measure(args.seed, args.tree, args.faults)
+    if args.json:
+        print(json.dumps(r))
+        return
+    print(
+        f"{r['tree']}, seed {r['seed']}, faults {r['faults']}: {r['status']}, "
+        f"{r['cycles']} controlled cycles"
+    )
+    for name in (k for k, v in r.items() if isinstance(v, dict)):
+        v = r[name]
+        print(
+            f"  {name:33s} largest/limit {v['max_over_limit']:5.2f}, "
+            f"{v['cycles_past']} cycles past a limit"
+        )
+        for label in ("limit", "max", "p99.9"):
+            print(f"    {label:6s} " + " ".join(f"{x:8.2f}" for x in v[label]))
+
+
+if __name__ == "__main__":
+    main()
