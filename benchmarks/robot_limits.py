@@ -16,8 +16,6 @@ the percentile tells them from a motion's.
 
 from __future__ import annotations
 
-import argparse
-import io
 import json
 from typing import Any
 
@@ -25,13 +23,11 @@ import sim
 
 # isort: split
 import numpy as np
+import whole_run
 
 import sim.world
 from control.model import RobotModel
-from rgc.runner import RunOptions, run_tree
-from sim.faults import draw_faults, load_fault_profile
 from sim.physics import TIMESTEP
-from trees.paths import resolve_tree
 
 
 class _Recorder:
@@ -64,14 +60,7 @@ def measure(seed: int, tree: str, faults: str) -> dict[str, Any]:
         set_controller(self, wrapped)
 
     robot_cls.set_controller = recording_set
-    options = RunOptions(
-        seed=seed,
-        quiet=True,
-        out=io.StringIO(),
-        faults=draw_faults(load_fault_profile(faults), seed),
-        profile=faults,
-    )
-    report = run_tree(resolve_tree(tree), options)
+    report = whole_run.run(seed, tree, faults)
     robot_cls.set_controller = set_controller
     # one stream of cycles, differences only between consecutive ones: a controller hands
     # over to the next in the same cycle, the brakes leave a gap
@@ -107,12 +96,7 @@ def measure(seed: int, tree: str, faults: str) -> dict[str, Any]:
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--seed", type=int, default=424242)
-    parser.add_argument("--tree", default="rgc:taskboard.yaml")
-    parser.add_argument("--faults", default="real")
-    parser.add_argument("--json", action="store_true")
-    args = parser.parse_args()
+    args = whole_run.arguments(__doc__)
     r = measure(args.seed, args.tree, args.faults)
     if args.json:
         print(json.dumps(r))

@@ -21,9 +21,7 @@ object with ``--json``.
 
 from __future__ import annotations
 
-import argparse
 import functools
-import io
 import json
 import statistics
 import time
@@ -36,15 +34,13 @@ import sim
 # isort: split
 import mujoco
 import py_trees
+import whole_run
 
 import control.ik
 import control.planner
 import perception.board_detector
 import sim.camera
 import sim.world
-from rgc.runner import RunOptions, run_tree
-from sim.faults import draw_faults, load_fault_profile
-from trees.paths import resolve_tree
 
 #: seconds and calls per component; a component's time excludes the timed components
 #: that run inside it (the tree's tick excludes IK, planning, detection and rendering)
@@ -123,15 +119,8 @@ def _bare_step_us(seed: int, steps: int = 2000) -> float:
 def measure(seed: int, tree: str, faults: str) -> dict[str, Any]:
     bare = _bare_step_us(seed)
     _instrument()
-    options = RunOptions(
-        seed=seed,
-        quiet=True,
-        out=io.StringIO(),
-        faults=draw_faults(load_fault_profile(faults), seed),
-        profile=faults,
-    )
     wall0 = time.perf_counter()
-    report = run_tree(resolve_tree(tree), options)
+    report = whole_run.run(seed, tree, faults)
     wall = time.perf_counter() - wall0
     sim_s = report.sim_time_s
     ticks = _CALLS["tree tick (own)"]
@@ -171,12 +160,7 @@ def measure(seed: int, tree: str, faults: str) -> dict[str, Any]:
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--seed", type=int, default=424242)
-    parser.add_argument("--tree", default="rgc:taskboard.yaml")
-    parser.add_argument("--faults", default="real")
-    parser.add_argument("--json", action="store_true")
-    args = parser.parse_args()
+    args = whole_run.arguments(__doc__)
     r = measure(args.seed, args.tree, args.faults)
     if args.json:
         print(json.dumps(r))

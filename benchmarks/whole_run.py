@@ -1,0 +1,37 @@
+"""What the whole-board benchmarks share: their command line and one run in this process.
+
+``run_speed.py`` and ``robot_limits.py`` run ``rgc run`` here (one core) with their own
+instruments attached, on the seed, tree and fault profile of ``arguments``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import io
+
+from rgc.report import RunReport
+from rgc.runner import RunOptions, run_tree
+from sim.faults import draw_faults, load_fault_profile
+from trees.paths import resolve_tree
+
+
+def arguments(doc: str) -> argparse.Namespace:
+    """``--seed`` (424242), ``--tree`` (the whole board), ``--faults`` (real), ``--json``."""
+    parser = argparse.ArgumentParser(description=doc.splitlines()[0])
+    parser.add_argument("--seed", type=int, default=424242)
+    parser.add_argument("--tree", default="rgc:taskboard.yaml")
+    parser.add_argument("--faults", default="real")
+    parser.add_argument("--json", action="store_true")
+    return parser.parse_args()
+
+
+def run(seed: int, tree: str, faults: str) -> RunReport:
+    """One quiet run of ``tree`` in the world of ``seed`` with the faults it draws."""
+    options = RunOptions(
+        seed=seed,
+        quiet=True,
+        out=io.StringIO(),
+        faults=draw_faults(load_fault_profile(faults), seed),
+        profile=faults,
+    )
+    return run_tree(resolve_tree(tree), options)
