@@ -19,6 +19,10 @@ obstacles:
   # keep-out volumes above the top face, a little larger than what stands there
   - {name: battery_box, type: box, frame: board, size: [0.060, 0.090, 0.032],
      pose: {xyz: [0.040, -0.035, 0.016]}}
+  # the closed lid's lift tab (a fin 20 x 4 mm, 18 mm high: its top 46 mm above the face,
+  # 14 mm above battery_box): the trees remove it when the lid opens (lid_open holds it then)
+  - {name: lid_tab, type: box, frame: board, size: [0.024, 0.008, 0.020],
+     pose: {xyz: [0.040, -0.054, 0.038]}}
   - {name: key_in_holder, type: box, frame: board, size: [0.030, 0.020, 0.050],
      pose: {xyz: [-0.125, -0.050, 0.025]}}
   - {name: plug_start, type: box, frame: board, size: [0.022, 0.024, 0.035],

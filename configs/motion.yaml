@@ -1,9 +1,9 @@
 # Motion: trajectories, the joint trajectory controller, IK and the planner. SI units.
 trajectory:
   # Fractions of Franka's velocity, acceleration and jerk limits (configs/robot.yaml).
-  velocity_scale: 0.5
-  acceleration_scale: 0.3
-  jerk_scale: 0.1
+  velocity_scale: 0.8
+  acceleration_scale: 0.6
+  jerk_scale: 0.3
 joint_controller:
   # Joint impedance around the trajectory, on top of feed-forward inverse dynamics.
   stiffness: [600.0, 600.0, 600.0, 600.0, 250.0, 150.0, 50.0]   # Nm/rad

@@ -2,8 +2,11 @@
 
     tau = M(q) ddq_d + C(q, dq) dq + g(q) + K (q_d - q) + D (dq_d - dq) [+ K_I int (q_d - q)]
 
-The feed-forward term is computed by recursive Newton-Euler at the measured state; D is
-critically damped per joint from the inertia at start, D_i = 2 zeta sqrt(K_i M_ii). After the
+The feed-forward term is computed by recursive Newton-Euler at the measured state; D damps
+every mode of the arm's inertia at start and K with ``zeta`` (``modal_damping``). Damping per
+joint, D_i = 2 zeta sqrt(K_i M_ii), overdamps the modes whose inertia is far below the
+diagonal's: near q2 = 0, where joints 1 and 3 align, their counter-rotation got 1.8-2.8 times
+the rate a 1 kHz loop can damp, and oscillated at 13-15 rad/s (seed 9320, `real`). After the
 trajectory's end it holds the last point; there an integral term (``hold_integral_rate`` times
 K, clamped to ``hold_integral_limit``) takes out the steady error that joint friction and a
 model's mass errors leave (K e alone must exceed the friction: 0.3 Nm on joint 7 at 50 Nm/rad
@@ -24,6 +27,21 @@ from control.saturation import TorqueLimiter, check_state
 from control.trajectory import JointTrajectory
 
 Vec = NDArray[np.float64]
+
+
+def modal_damping(M: NDArray[np.float64], K: Vec, zeta: float) -> NDArray[np.float64]:
+    """The damping matrix that damps every mode of (M, diag K) with ratio ``zeta``.
+
+    With M = L L^T and L^-1 K L^-T = V Lambda V^T, the modes q = L^-T V z have unit mass and
+    stiffness Lambda, and D = L V (2 zeta sqrt(Lambda)) V^T L^T gives each its 2 zeta
+    sqrt(lambda) (Albu-Schaeffer et al., ICRA 2003, "Cartesian impedance control of redundant
+    robots": the factorization design).
+    """
+    L = np.linalg.cholesky(M)
+    A = np.linalg.solve(L, np.linalg.solve(L, np.diag(K)).T)  # L^-1 K L^-T (symmetric)
+    lam, V = np.linalg.eigh(0.5 * (A + A.T))
+    B = L @ V
+    return (B * (2.0 * zeta * np.sqrt(np.maximum(lam, 0.0)))) @ B.T
 
 
 class JointTrajectoryController:
@@ -72,7 +90,7 @@ class JointTrajectoryController:
         if self.t0 is None:
             self.t0 = state.t
             M = self.model.mass_matrix(state.q, state.gripper_width)
-            self.D = 2.0 * self._zeta * np.sqrt(self.K * np.diag(M))
+            self.D = modal_damping(M, self.K, self._zeta)
         self.t = state.t - self.t0
         q_d, dq_d, ddq_d = self.trajectory.sample(self.t)
         m, d = self.model.model, self.model.data
@@ -82,7 +100,7 @@ class JointTrajectoryController:
         g = pin.computeGeneralizedGravity(m, d, q)[:N_ARM]
         e = q_d - state.q
         self.tracking_error = e
-        tau_user = tau_id - g + self.K * e + self.D * (dq_d - state.dq)
+        tau_user = tau_id - g + self.K * e + self.D.dot(dq_d - state.dq)
         if self.done and self._i_limit > 0.0 and self.K_I.any():
             if self.integrating:
                 self._integral = np.clip(

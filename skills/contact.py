@@ -269,6 +269,27 @@ class InsertParams(SkillParams):
         hi=0.02,
         open_lo=True,
     )
+    rest_from: float = param(
+        0.0,
+        doc="a rest counts as the part on the surface only this deep from the start: the "
+        "pre-insertion pose's gap to the surface less its uncertainty (the part's place in "
+        "the grip, the board belief). Shallower, the part is still in the air, held by the "
+        "joints' friction while the push builds up (a plug 3.5 mm above its port was taken "
+        "to rest at 0.3 mm, and the spiral dragged it off the mouth): the push goes on",
+        unit="m",
+        lo=0.0,
+        hi=0.05,
+    )
+    press_s: float = param(
+        0.0,
+        doc="at a rest, first push this long with the PCAC task's force before searching: a "
+        "part already in its hole's mouth (its nose wedged on the lead-in by friction, the "
+        "plug's detent teeth on the port's walls), which the search's light push leaves "
+        "where it is, goes in; a part on the surface stays, and the spiral starts (0: none)",
+        unit="s",
+        lo=0.0,
+        hi=2.0,
+    )
     timeout_s: float = timeout_field(10.0)
 
     def __post_init__(self) -> None:
@@ -281,12 +302,13 @@ class InsertParams(SkillParams):
             # the largest it may be: 3 sigma of a belief is clipped to search_radius_max
             radius = self.search_radius_max if self.search_radius is None else self.search_radius
             spiral = ArchimedeanSpiral(self.search_pitch, self.search_speed, radius)
-            need = self.t_lim + spiral.duration + SPIRAL_SETTLE_S
+            search = self.press_s + spiral.duration + SPIRAL_SETTLE_S
+            need = self.t_lim + search
             if self.timeout_s < need:
                 raise ValueError(
                     f"timeout_s ({self.timeout_s:g} s) leaves no room for the search: t_lim "
-                    f"{self.t_lim:g} s + the spiral to r {radius * 1e3:.1f} mm "
-                    f"{spiral.duration + SPIRAL_SETTLE_S:.1f} s; set timeout_s >= {need:.1f}"
+                    f"{self.t_lim:g} s + the press and the spiral to r {radius * 1e3:.1f} mm "
+                    f"{search:.1f} s; set timeout_s >= {need:.1f}"
                 )
 
 
@@ -340,6 +362,7 @@ class Insert(_PcacSkill):
         self._search_s = 0.0  # time spent searching, s
         self._found_r: float | None = None
         self._spiral: ArchimedeanSpiral | None = None
+        self._press_until: float | None = None  # the press before the spiral ends then
         self._radius_source = ""
 
     def _radius(self) -> float:
@@ -376,7 +399,10 @@ class Insert(_PcacSkill):
         elif self._phase == "search":
             if depth - self._rest_depth >= p.drop:
                 self._found()
-            elif self._search_s >= self._spiral.duration + SPIRAL_SETTLE_S:
+            elif self._press_until is not None:
+                if now >= self._press_until:
+                    self._start_spiral()
+            elif self._search_s >= p.press_s + self._spiral.duration + SPIRAL_SETTLE_S:
                 return self.fail(
                     f"not found by a spiral search to r {self._spiral.radius * 1e3:.1f} mm "
                     f"({self._radius_source}) in {self._search_s:.1f} s: {depth * 1e3:.1f} of "
@@ -404,19 +430,32 @@ class Insert(_PcacSkill):
             return
         force = float(self.pcac.applied_wrench[2])
         if now - self._rest_t >= REST_S and force >= REST_FORCE * self._push:
+            p = self.params
+            if depth < p.rest_from:
+                return  # still in the air: the push goes on
             self._rest_depth = depth
-            radius = self._radius()
-            self._spiral = ArchimedeanSpiral(
-                self.params.search_pitch, self.params.search_speed, radius
-            )
-            self.pcac.follow(self._spiral)
             self._search_t0 = now
             self._phase = "search"
-            self.event(
-                f"search: rested at {depth * 1e3:.1f} mm with {force:.1f} N; spiral to r "
-                f"{radius * 1e3:.1f} mm ({self._radius_source}), "
-                f"{self._spiral.duration:.1f} s"
-            )
+            rested = f"search: rested at {depth * 1e3:.1f} mm with {force:.1f} N"
+            if p.press_s > 0.0:
+                self._press_until = now + p.press_s
+                self.pcac.set_force(2, self._task_force)
+                self.event(f"{rested}; pressing with {self._task_force:g} N for {p.press_s:g} s")
+            else:
+                self._start_spiral(rested + "; ")
+
+    def _start_spiral(self, prefix: str = "search: ") -> None:
+        """Follow the spiral over the surface with the search's light push."""
+        self._press_until = None
+        if self._push != self._task_force:
+            self.pcac.set_force(2, self._push)
+        radius = self._radius()
+        self._spiral = ArchimedeanSpiral(self.params.search_pitch, self.params.search_speed, radius)
+        self.pcac.follow(self._spiral)
+        self.event(
+            f"{prefix}spiral to r {radius * 1e3:.1f} mm ({self._radius_source}), "
+            f"{self._spiral.duration:.1f} s"
+        )
 
     def _found(self) -> None:
         """The tip is in: the set point stays at the hand, the task's force pushes on."""
@@ -425,9 +464,14 @@ class Insert(_PcacSkill):
             self.pcac.set_force(2, self._task_force)
         self._found_r = self._lateral()
         self._phase = "insert"
+        if self._spiral is None:  # in while pressing, before the spiral
+            self._press_until = None
+            self.event(f"search: in at r {self._found_r * 1e3:.1f} mm while pressing")
+            return
+        spiral_s = self._search_s - self.params.press_s
         self.event(
             f"search: in at r {self._found_r * 1e3:.1f} mm after {self._search_s:.1f} s "
-            f"(the spiral at r {self._spiral.radius_at(self._search_s) * 1e3:.1f} of "
+            f"(the spiral at r {self._spiral.radius_at(spiral_s) * 1e3:.1f} of "
             f"{self._spiral.radius * 1e3:.1f} mm)"
         )
 

@@ -13,8 +13,15 @@ from control.trajectory import plan_trajectory
 from control.transforms import rotation_angle
 from skills.base import Skill
 
-#: rad from the final set point on every joint (~0.1 mm at the hand): arrived
-SETTLED_ERROR = 2e-4
+#: the hand this close to the goal pose, m and rad, with the arm still: arrived. Measured on
+#: seed 9303's 57 joint motions (`real` profile): at the trajectory's end the hand is 0.3-1.2 mm
+#: and 0.1-0.4 deg off, nearly all of it joint 7's 4-5 mrad lag behind its set point (friction
+#: at its 50 Nm/rad), which the hold's integral takes out at about 0.17 s per e-fold; the hand
+#: is within these at 0.2-0.3 s after the end, where the old rule (every joint within 2e-4
+#: rad: 0.01 deg of the hand's roll) waited 0.55 s. A following line or insertion starts from
+#: where the hand is, so 0.2 mm is what it inherits, a tenth of the board's belief.
+SETTLED_POSITION_M = 2e-4
+SETTLED_ROTATION_RAD = float(np.radians(0.1))
 #: the hand must end this close to the goal pose, m and rad
 GOAL_TOLERANCE_M = 0.001
 GOAL_TOLERANCE_RAD = float(np.radians(0.5))
@@ -50,14 +57,18 @@ class JointMotion(Skill):
         self.set_controller(self.jtc)
 
     def step(self) -> Status:
-        # settled: the trajectory played, the arm still and on its final set point (a
-        # following contact skill starts its impedance where the hand is, so it must be there)
-        if (
-            self.jtc.done
-            and self.settled()
-            and np.max(np.abs(self.jtc.tracking_error)) < SETTLED_ERROR
-        ):
-            return Status.SUCCESS
+        # settled: the trajectory played, the arm still and the hand on the trajectory's
+        # final set point (a following contact skill starts its impedance where the hand is,
+        # so it must be there)
+        if self.jtc.done and self.settled():
+            s = self.ctx.robot.state()
+            T = self.ctx.model.fk(s.q, s.gripper_width)
+            T_end = self.ctx.model.fk(self.jtc.trajectory.q[-1], s.gripper_width)
+            dp = float(np.linalg.norm(T[:3, 3] - T_end[:3, 3]))
+            if dp <= SETTLED_POSITION_M:
+                dr = rotation_angle(T[:3, :3].T @ T_end[:3, :3])
+                if dr <= SETTLED_ROTATION_RAD:
+                    return Status.SUCCESS
         return Status.RUNNING
 
     def finish(self, status: Status) -> None:

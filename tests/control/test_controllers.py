@@ -11,7 +11,7 @@ import pytest
 
 from control.gravity import GravityCompensation
 from control.interfaces import RobotState
-from control.joint_controller import JointTrajectoryController
+from control.joint_controller import JointTrajectoryController, modal_damping
 from control.model import RobotModel
 from control.motion_config import load_motion_config
 from control.pcac import Pcac
@@ -65,13 +65,13 @@ def test_gravity_compensation_holds_the_hand_within_1_mm_over_5_s(world, model) 
     assert max(np.linalg.norm(d) for d in drift) < 1e-3
 
 
-def test_a_1_s_joint_trajectory_is_tracked_within_2_mm(world, model) -> None:
+def test_a_joint_trajectory_at_the_shipped_limits_is_tracked_within_2_mm(world, model) -> None:
     world.reset()
     cfg = load_motion_config()
     q0 = world.robot.state().q
     goal = q0 + np.array([0.6, 0.35, -0.4, 0.5, 0.5, -0.5, 0.6])
     traj = plan_trajectory(model, [q0, goal], cfg.trajectory)
-    assert 0.7 < traj.duration < 1.5
+    assert 0.4 < traj.duration < 1.5  # 0.56 s at motion.yaml's limits
     jtc = JointTrajectoryController(model, traj, cfg.joint_controller)
     errors = []
 
@@ -83,6 +83,28 @@ def test_a_1_s_joint_trajectory_is_tracked_within_2_mm(world, model) -> None:
     assert max(errors) < 2e-3
     assert jtc.done
     assert np.linalg.norm(model.fk(goal)[:3, 3] - world.ee_pose()[:3, 3]) < 5e-4
+
+
+def test_joint_damping_damps_every_mode_critically_near_the_shoulder_singularity(model) -> None:
+    """At q2 = 0.05 joints 1 and 3 nearly align: their counter-rotation is a mode of little
+    inertia, which damping per joint (2 zeta sqrt(K_i M_ii)) damps at 2.8 per 1 ms cycle, past
+    the discrete loop's limit of 2 (seed 9320 saw joints 1 and 3 at 13-15 rad/s). The
+    modal damping gives every mode its critical 2 sqrt(lambda), well inside that limit."""
+    K = np.asarray(load_motion_config().joint_controller.stiffness)
+    q = np.array([0.0, 0.05, 0.0, -2.4, 0.0, 2.5, 0.8])
+    M = model.mass_matrix(q)
+    L_inv = np.linalg.inv(np.linalg.cholesky(M))
+    lam, V = np.linalg.eigh(L_inv @ np.diag(K) @ L_inv.T)
+
+    def rates(D: np.ndarray) -> np.ndarray:  # damping per unit modal mass, 1/s
+        return np.linalg.eigvalsh(L_inv @ D @ L_inv.T)
+
+    D = modal_damping(M, K, 1.0)
+    np.testing.assert_allclose(D, D.T, atol=1e-12)
+    np.testing.assert_allclose(V.T @ L_inv @ D @ L_inv.T @ V, np.diag(2 * np.sqrt(lam)), atol=1e-9)
+    dt = 0.001
+    assert rates(D).max() * dt < 0.5
+    assert rates(np.diag(2 * np.sqrt(K * np.diag(M)))).max() * dt > 2.0  # per joint: unstable
 
 
 def test_pcac_presses_a_rigid_surface_with_the_desired_force(surface_world, model) -> None:
@@ -198,7 +220,7 @@ def test_the_hold_integral_takes_out_the_error_joint_friction_leaves(
         error = np.abs(q1 - world.robot.state().q)
         if rate == 0.0:  # stiffness alone stops short by about friction / K on some joint
             assert error.max() > 1e-3
-        else:  # the skills' settle criterion (skills/joint_motion.py) is met
+        else:  # well within the skills' settle criterion (0.2 mm at the hand)
             assert error.max() < 2e-4
     finally:
         world.close()

@@ -142,6 +142,64 @@ def test_a_drop_ends_the_search_and_the_task_force_pushes_home(model, configs) -
     np.testing.assert_allclose(Blackboard.get("/insert_pose"), model.fk(cell.robot.q))
 
 
+def test_a_rest_shallower_than_rest_from_is_the_part_in_the_air(model, configs) -> None:
+    """Held still by friction while the push builds up, 0.5 mm down: no search; rested again
+    3 mm down (past rest_from), the search starts there."""
+    cell = make_cell(model, configs)
+    node = _insert(cell, search="spiral", search_force=3.0, rest_from=0.002, timeout_s=40.0)
+    node.tick_once()
+    _at_depth(cell, model, configs, node, 0.0005)
+    cell.robot.motion = _pressing
+    tick(node, cell.robot, max_ticks=60)  # 0.6 s still, 4 REST_S
+    assert not [t for t in cell.observer.texts if t.startswith("search:")]
+    assert not cell.robot.controller.following
+    _at_depth(cell, model, configs, node, 0.003)
+    text = _searching(cell, node)
+    assert text.startswith("search: rested at 3.0 mm with 3.0 N; spiral to r")
+
+
+def test_press_s_pushes_with_the_task_force_before_the_spiral(model, configs) -> None:
+    """At rest, 0.3 s with the task's 14 N first; a part that does not go in gets the spiral
+    with the light push."""
+    cell = make_cell(model, configs)
+    node = _insert(
+        cell, pcac="insert_plug", search="spiral", search_force=3.0, press_s=0.3, timeout_s=40.0
+    )
+    text = _searching(cell, node)
+    assert text == "search: rested at 0.0 mm with 3.0 N; pressing with 14 N for 0.3 s"
+    pcac = cell.robot.controller
+    assert pcac.desired_force[Z] == 14.0
+    assert not pcac.following
+    tick(node, cell.robot, max_ticks=35)
+    assert pcac.following  # stayed put: on the surface
+    assert pcac.desired_force[Z] == 3.0
+    assert [t for t in cell.observer.texts if t.startswith("search: spiral to r")]
+
+
+def test_a_part_that_goes_in_under_the_press_needs_no_spiral(model, configs) -> None:
+    cell = make_cell(model, configs)
+    node = _insert(
+        cell,
+        pcac="insert_plug",
+        z_lim=0.01,
+        search="spiral",
+        search_force=3.0,
+        press_s=0.3,
+        timeout_s=40.0,
+    )
+    _searching(cell, node)
+    tick(node, cell.robot, max_ticks=10)
+    _at_depth(cell, model, configs, node, 0.002)  # past the 1.5 mm drop, within the press
+    tick(node, cell.robot, max_ticks=1)
+    assert "search: in at r 0.0 mm while pressing" in cell.observer.texts
+    pcac = cell.robot.controller
+    tick(node, cell.robot, max_ticks=40)  # past the press's end: no spiral now
+    assert not pcac.following
+    assert pcac.desired_force[Z] == 14.0
+    _at_depth(cell, model, configs, node, 0.0105)
+    assert tick(node, cell.robot, max_ticks=1) == Status.SUCCESS
+
+
 def test_a_search_that_finds_nothing_fails_naming_the_radius(model, configs) -> None:
     cell = make_cell(model, configs)
     node = _insert(

@@ -9,14 +9,14 @@ trees:
       sequence:
         name: open lid
         children:
-          - GripperMove: {name: open fingers, params: {width: 0.03}}
+          - GripperMove: {name: open fingers, params: {width: 0.03, speed: 0.1}}
           - MoveToTaskPose:
               name: over tab
               params: {task: battery_lid, height: 0.05, nearest: home, symmetric: true,
                        symmetric_policy: fallback}
           # the fingertips end on the lid around the tab: no integral pushing on through it
           - MoveLinear: {name: down to tab, params: {axis: z, frame: board, distance: -0.05,
-                                                    hold_integral: false}}
+                                                    speed: 0.1, hold_integral: false}}
           - Grasp: {name: grasp tab, params: {width: 0.020, force: 10.0, eps: 0.002}}
           # the latch: push the tab 4 mm towards the hinge, then turn the lid about it
           - MoveLinear: {name: unlatch, params: {axis: y, frame: board, distance: 0.004, speed: 0.01}}
@@ -26,11 +26,11 @@ trees:
           - MoveArc:
               name: lift lid
               params: {pivot: [0.040, 0.0, 0.0255], axis: [-1.0, 0.0, 0.0], angle_deg: 108.0,
-                       turn_hand: false, tolerance: 0.01}
-          - GripperMove: {name: release tab, params: {width: 0.08}}
-          - MoveLinear: {name: back off, params: {axis: z, frame: board, distance: 0.08, tolerance: 0.01}}
+                       turn_hand: false, tolerance: 0.01, speed: 0.08}
+          - GripperMove: {name: release tab, params: {width: 0.08, speed: 0.1}}
+          - MoveLinear: {name: back off, params: {axis: z, frame: board, distance: 0.08, tolerance: 0.01, speed: 0.15}}
           # the lid now stands up behind the cells: the planner keeps out of it
-          - UpdateWorld: {name: lid is open, params: {add: [lid_open]}}
+          - UpdateWorld: {name: lid is open, params: {add: [lid_open], remove: [lid_tab]}}
   cell:
     # the grip on a cell is symmetric; the nominal way keeps the hand's camera off the open
     # lid behind the cells, the half-turned one is taken only when the nominal is out of reach
@@ -61,9 +61,9 @@ trees:
                       - subtree: {tree: insert_cell, name: insert, params: {hole: "${hole}"}}
           # the fingers centre the cell along their closing axis (the task's y)
           - ObserveFeature: {name: hole seen, params: {task: "${hole}", axes: [y], sigma: 0.0005}}
-          - GripperMove: {name: release, params: {width: 0.03}}
+          - GripperMove: {name: release, params: {width: 0.03, speed: 0.1}}
           - UpdateWorld: {name: cell stored, params: {add: ["cell_in_${hole}"]}}
-          - MoveLinear: {name: retreat, params: {axis: z, frame: board, distance: 0.06}}
+          - MoveLinear: {name: retreat, params: {axis: z, frame: board, distance: 0.06, speed: 0.15}}
   pick_cell:
     params: {cell: battery_1, turns: []}
     root:
@@ -71,15 +71,15 @@ trees:
         name: pick ${cell}
         children:
           # open just enough for the 14.5 mm cell: the pads stay clear of its neighbour
-          - GripperMove: {name: open, params: {width: 0.024}}
+          - GripperMove: {name: open, params: {width: 0.024, speed: 0.1}}
           - MoveToTaskPose:
               name: over cell
               params: {task: "${cell}", height: 0.08, turns_deg: "${turns}", symmetric: true,
                        symmetric_policy: fallback}
-          - MoveLinear: {name: down to cell, params: {axis: z, frame: board, distance: -0.08}}
+          - MoveLinear: {name: down to cell, params: {axis: z, frame: board, distance: -0.08, speed: 0.1}}
           - Grasp: {name: grasp cell, params: {width: 0.0145, force: 30.0, eps: 0.002}}
           - PullOut: {name: pull cell, params: {distance: 0.03, force: 10.0}}
-          - MoveLinear: {name: lift cell, params: {axis: z, frame: board, distance: 0.03}}
+          - MoveLinear: {name: lift cell, params: {axis: z, frame: board, distance: 0.03, speed: 0.1}}
   insert_cell:
     params: {hole: storage_1}
     root:
@@ -99,12 +99,14 @@ trees:
                   # top edge on a straight joint-space segment (and knocks the lid shut)
                   params: {task: "${hole}", height: 0.032, symmetric: true}
               # a light spiral on the hole's rim until the cell drops in (a cell shifts in
-              # the grip: a wider search)
+              # the grip: a wider search); the cell's end meets the rim about 9.5 mm below
+              # the start
               - Insert:
                   name: insert
                   params: {pcac: insert_battery, z_lim: 0.026, t_lim: 3.0, search: spiral,
                            search_force: 3.0, search_pitch: 0.0015, search_speed: 0.005,
-                           drop: 0.0015, search_radius_max: 0.005, timeout_s: 14.0}
+                           drop: 0.0015, search_radius_max: 0.005, rest_from: 0.005,
+                           timeout_s: 14.0}
   batteries:
     root:
       sequence:

@@ -16,10 +16,10 @@ trees:
           # known by touch), so its integral may take out the few mm that the arm's friction
           # leaves sideways (a press 2.6 mm off the cap's centre lands a pad on the bezel, the
           # switch short of closing); the press goes on until it feels the cap
-          - MoveLinear: {params: {axis: z, frame: board, distance: -0.05, speed: 0.08,
+          - MoveLinear: {params: {axis: z, frame: board, distance: -0.05, speed: 0.1,
                                   tolerance: 0.005}}
           - PressButton: {params: {force: "${force}", hold_s: 0.3, reached: 0.8}}
-          - MoveLinear: {name: retreat, params: {axis: z, frame: board, distance: 0.05}}
+          - MoveLinear: {name: retreat, params: {axis: z, frame: board, distance: 0.05, speed: 0.15}}
   press_blue_alone:
     root:
       sequence:

@@ -38,24 +38,24 @@ trees:
           - ObserveFeature: {name: keyhole seen, params: {task: "${lock}", axes: [y], sigma: 0.0004}}
           # +90 deg about the board normal = -90 deg about the hand z, which points down
           - Turn: {name: turn key, params: {angle_deg: "${angle_deg}"}}
-          - GripperMove: {name: release key, params: {width: 0.03}}
+          - GripperMove: {name: release key, params: {width: 0.03, speed: 0.1}}
           - UpdateWorld: {name: key in lock, params: {add: [key_in_lock]}}
-          - MoveLinear: {name: retreat, params: {axis: z, frame: board, distance: 0.06}}
+          - MoveLinear: {name: retreat, params: {axis: z, frame: board, distance: 0.06, speed: 0.15}}
   pick_key:
     params: {key: key}
     root:
       sequence:
         name: pick key
         children:
-          - GripperMove: {name: open, params: {width: 0.03}}
+          - GripperMove: {name: open, params: {width: 0.03, speed: 0.1}}
           # the grip is symmetric; keep room on the wrist for the 90 deg turn to come
           - MoveToTaskPose:
               name: over key
               params: {task: "${key}", height: 0.06, symmetric: true, wrist_room_deg: -100.0,
                        nearest: home}
-          - MoveLinear: {name: down to key, params: {axis: z, frame: board, distance: -0.06}}
+          - MoveLinear: {name: down to key, params: {axis: z, frame: board, distance: -0.06, speed: 0.1}}
           - Grasp: {name: grasp key, params: {width: 0.003, force: 60.0, eps: 0.0025}}
-          - MoveLinear: {name: lift key, params: {axis: z, frame: board, distance: 0.06}}
+          - MoveLinear: {name: lift key, params: {axis: z, frame: board, distance: 0.06, speed: 0.1}}
   insert_key:
     params: {lock: keyhole}
     root:
@@ -73,12 +73,16 @@ trees:
                   params: {task: "${lock}", height: 0.024, planned: false,
                            symmetric: true, wrist_room_deg: -100.0}
               # on the cylinder's top, a light spiral in the hole's plane, sized from the
-              # belief's uncertainty, until the tip drops into the keyway
+              # belief's uncertainty, until the tip drops into the keyway; the tip meets the
+              # cylinder 8.6-9.0 mm below the start (a rest at 0.1 mm is the key in the air).
+              # In, the key is at 23.1-23.6 mm within 0.5 s and creeps on to about 23.8 mm
+              # under the wiggle (seed 9306, real): 23.0 mm is in (the turn goes on pressing
+              # it home); at 23.8 mm, 2 of 3 insertions there timed out 0.1-0.5 mm short
               - Insert:
                   name: insert
-                  params: {pcac: insert_key, z_lim: 0.0238, t_lim: 6.0, search: spiral,
+                  params: {pcac: insert_key, z_lim: 0.023, t_lim: 6.0, search: spiral,
                            search_force: 3.0, search_pitch: 0.0005, search_speed: 0.005,
-                           drop: 0.006, timeout_s: 28.0}
+                           drop: 0.006, rest_from: 0.005, timeout_s: 28.0}
   key_alone:
     root:
       sequence:

@@ -35,23 +35,23 @@ trees:
           # the fingers centre the boot along their closing axis (the task's y): seated, the
           # hand's y is the port's
           - ObserveFeature: {name: port seen, params: {task: "${to}", axes: [y], sigma: 0.0005}}
-          - GripperMove: {name: release plug, params: {width: 0.03}}
+          - GripperMove: {name: release plug, params: {width: 0.03, speed: 0.1}}
           - UpdateWorld: {name: plug seated, params: {add: ["${to}"]}}
-          - MoveLinear: {name: retreat, params: {axis: z, frame: board, distance: 0.06}}
+          - MoveLinear: {name: retreat, params: {axis: z, frame: board, distance: 0.06, speed: 0.15}}
   pick_plug:
     params: {from: plug_start}
     root:
       sequence:
         name: pick plug
         children:
-          - GripperMove: {name: open, params: {width: 0.03}}
+          - GripperMove: {name: open, params: {width: 0.03, speed: 0.1}}
           - MoveToTaskPose:
               name: over plug
               params: {task: "${from}", height: 0.06, symmetric: true, nearest: home}
-          - MoveLinear: {name: down to plug, params: {axis: z, frame: board, distance: -0.06}}
+          - MoveLinear: {name: down to plug, params: {axis: z, frame: board, distance: -0.06, speed: 0.1}}
           - Grasp: {name: grasp plug, params: {width: 0.012, force: 60.0, eps: 0.002}}
           - PullOut: {name: pull plug, params: {distance: 0.02}}
-          - MoveLinear: {name: lift plug, params: {axis: z, frame: board, distance: 0.04}}
+          - MoveLinear: {name: lift plug, params: {axis: z, frame: board, distance: 0.04, speed: 0.1}}
   insert_plug:
     params: {to: plug_target}
     root:
@@ -72,10 +72,17 @@ trees:
                   name: insert
                   # on the port's rim, a light spiral in its plane, sized from the belief's
                   # uncertainty, until the plug drops in; then the 14 N push over the latch,
-                  # 1 mm short of the seat (at 16.5 mm the latch was not over in 3 of 20)
+                  # 1 mm short of the seat (at 16.5 mm the latch was not over in 3 of 20).
+                  # The plug's nose starts 3.5 mm above the port: a rest shallower than 1.5 mm
+                  # is the plug in the air (false rests at 0-0.3 mm, the spiral then dragged
+                  # it off the mouth). A rest in the mouth (the nose 1-2.3 mm down its lead-in,
+                  # wedged by friction) or deeper (the detent's teeth on the walls, 9.5-10.8
+                  # mm) stays under the search's 3 N: the 14 N press first takes it in
+                  # (seeds 9300-9306, real)
                   params: {pcac: insert_plug, z_lim: 0.018, t_lim: 3.0, search: spiral,
                            search_force: 3.0, search_pitch: 0.0015, search_speed: 0.005,
-                           drop: 0.0015, timeout_s: 12.0}
+                           drop: 0.0015, rest_from: 0.0015, press_s: 0.3,
+                           timeout_s: 12.0}
   plug_alone:
     root:
       sequence:
