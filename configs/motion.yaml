@@ -37,3 +37,8 @@ planner:
   check_resolution: 0.004   # fraction of the joint space's extent between motion checks
   obstacle_padding: 0.01    # m added around every environment obstacle
   joint_limit_margin: 0.01  # rad
+  # A start that the padded model finds in collision (the arm stands there: the padding, or a
+  # contact the last skill made) is left, straight, to the nearest of 200 random free
+  # configurations within this many rad of every joint (MoveIt's FixStartStateCollision);
+  # 0: refused. Seeds 9302 and 9321 (real) had stopped with a link "in collision".
+  start_escape: 0.05        # rad

@@ -39,6 +39,8 @@ class CartesianLineController:
         previous_user_torque: gravity-free torque of the controller this one replaces, Nm.
         hold_integral_rate: the integral gain over the stiffness once arrived, 1/s (0: none).
         hold_integral_limit: the integral force's limit, N (torque: a tenth of it, Nm).
+        acceleration: peak acceleration along the line, m/s^2, its jerk ten times that per
+            second (None: 4 x speed per second, reached in 0.25 s whatever the speed).
     """
 
     def __init__(
@@ -51,9 +53,11 @@ class CartesianLineController:
         dt: float = 0.001,
         hold_integral_rate: float = 0.0,
         hold_integral_limit: float = 10.0,
+        acceleration: float | None = None,
     ) -> None:
         self.model = model
         self.goal = np.asarray(base_T_goal, dtype=float)
+        self.acceleration = acceleration
         self.K_I_rate = hold_integral_rate
         self._i_limit = np.array([hold_integral_limit] * 3 + [hold_integral_limit / 10.0] * 3)
         self._integral = np.zeros(6)  # of K_I e over the hold: N and Nm
@@ -84,9 +88,12 @@ class CartesianLineController:
         length, angle = self._path()
         # path parameter s in [0, 1]: translation at `speed`, rotation at most 0.5 rad/s
         v = min(self.speed / max(length, 1e-9), 0.5 / max(angle, 1e-9), 5.0)
+        # ramps in 0.25 s; with an acceleration, in speed / acceleration (the same path
+        # acceleration, acceleration / length, where the translation sets the pace)
+        a = 4.0 * v if self.acceleration is None else v * self.acceleration / self.speed
         inp = InputParameter(1)
         inp.current_position, inp.target_position = [0.0], [1.0]
-        inp.max_velocity, inp.max_acceleration, inp.max_jerk = [v], [4.0 * v], [40.0 * v]
+        inp.max_velocity, inp.max_acceleration, inp.max_jerk = [v], [a], [10.0 * a]
         self._profile = Trajectory(1)
         if Ruckig(1).calculate(inp, self._profile) not in (Result.Working, Result.Finished):
             raise ValueError("no profile for the line")

@@ -52,6 +52,9 @@ class PlannerParams:
     check_resolution: float = field(default=0.004, metadata=bounds(lo=0.0, hi=0.1, open_lo=True))
     obstacle_padding: float = field(default=0.01, metadata=bounds(lo=0.0))
     joint_limit_margin: float = field(default=0.01, metadata=bounds(lo=0.0))
+    #: a start in collision (by the padded model) is left to the nearest free configuration
+    #: within this many rad of every joint, straight; 0: refused
+    start_escape: float = field(default=0.05, metadata=bounds(lo=0.0, hi=0.5))
 
 
 @dataclass(frozen=True)

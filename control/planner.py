@@ -302,6 +302,10 @@ class PlannedPath:
     checks: int
 
 
+#: random configurations tried around a start in collision
+_ESCAPE_SAMPLES = 200
+
+
 class Planner:
     """RRT-Connect in the 7-D joint space within the joint limits (less a margin)."""
 
@@ -335,6 +339,28 @@ class Planner:
             )
         return np.clip(q, self.lo, self.hi)
 
+    def _escape(self, q_start: Vec, seed: int, why: PlanningError) -> Vec:
+        """A collision-free configuration near a start that the checker finds in collision
+        (MoveIt's FixStartStateCollision): the arm stands there, so what collides is the
+        model's padding or a contact the last skill made; random configurations within
+        ``start_escape`` rad of every joint, nearest first, the first free one taken.
+
+        Raises:
+            PlanningError: ``why``, where none is free (or the escape is off).
+        """
+        reach = self.params.start_escape
+        if reach <= 0.0:
+            raise why
+        rng = np.random.default_rng(int(seed))
+        q0 = np.clip(q_start, self.lo, self.hi)
+        samples = q0 + rng.uniform(-reach, reach, size=(_ESCAPE_SAMPLES, N_ARM))
+        samples = np.clip(samples, self.lo, self.hi)
+        order = np.argsort(np.abs(samples - q0).max(axis=1))
+        for q in samples[order]:
+            if not self.checker.in_collision(q, self.width):
+                return q
+        raise PlanningError(f"{why}; no free configuration within {reach:g} rad of it")
+
     def plan(self, q_start: Vec, q_goal: Vec, *, seed: int = 0, width: float = 0.08) -> PlannedPath:
         """A simplified collision-free path from ``q_start`` to ``q_goal``.
 
@@ -344,8 +370,15 @@ class Planner:
         self.width = width
         q_start = np.asarray(q_start, dtype=float)
         q_goal = np.asarray(q_goal, dtype=float)
-        q_start_in = self._check_endpoint("start", q_start)
         q_goal_in = self._check_endpoint("goal", q_goal)
+        escape = None
+        try:
+            q_start_in = self._check_endpoint("start", q_start)
+        except PlanningError as exc:
+            if "in collision" not in str(exc):
+                raise
+            escape = self._escape(q_start, seed, exc)
+            q_start_in = escape
         checks0 = self.checker.checks
         t0 = time.perf_counter()
         ou.RNG.setSeed(int(seed) + 1)  # 0 is not a valid OMPL seed
@@ -377,6 +410,8 @@ class Planner:
         path = ss.getSolutionPath()
         waypoints = np.array([[s[i] for i in range(N_ARM)] for s in path.getStates()])
         waypoints[0], waypoints[-1] = q_start_in, q_goal_in
+        if escape is not None:  # from where the arm stands, straight to the free start
+            waypoints = np.vstack([np.clip(q_start, self.lo, self.hi), waypoints])
         return PlannedPath(
             waypoints=waypoints,
             planning_time=time.perf_counter() - t0,

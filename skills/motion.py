@@ -43,7 +43,7 @@ def arrived(skill: Skill, c: CartesianLineController) -> bool:
     if c.t - c.duration >= skill.ctx.motion.cartesian.hold_wait_s:
         return True  # the postcondition judges where the hand ended
     close = c.position_error() <= skill.params.tolerance / 2  # type: ignore[attr-defined]
-    return close and skill.settled()
+    return close and (not getattr(skill.params, "settle", True) or skill.settled())
 
 
 @dataclass(frozen=True)
@@ -228,6 +228,16 @@ class MoveLinearParams(SkillParams):
     speed: float = param(
         0.05, doc="peak speed along the line", unit="m/s", lo=0.0, hi=0.5, open_lo=True
     )
+    acceleration: float | None = param(
+        None,
+        doc="peak acceleration along the line, its jerk ten times that per second (left out: "
+        "4 x speed, the speed reached in 0.25 s); Franka's Cartesian limits are 13 m/s^2 and "
+        "6500 m/s^3",
+        unit="m/s^2",
+        lo=0.0,
+        hi=13.0,
+        open_lo=True,
+    )
     tolerance: float = param(
         0.003,
         doc="the hand must end this close to the line's end (else: blocked)",
@@ -239,6 +249,13 @@ class MoveLinearParams(SkillParams):
         True,
         doc="at the end, integral action takes out the error friction and mass errors leave "
         "(motion.yaml cartesian); false for a line that ends in contact (a button's cap)",
+    )
+    settle: bool = param(
+        True,
+        doc="arrive only once the arm is still (every joint under 0.02 rad/s); false for a "
+        "line into free space that a joint motion follows, which starts from wherever the "
+        "arm is (after a 0.25 m/s retreat the wrist still turns at 0.08 rad/s, and stilling "
+        "it took 0.2 s of the line's 0.75 s)",
     )
     timeout_s: float = timeout_field(10.0)
 
@@ -280,6 +297,7 @@ class MoveLinear(Skill):
             previous_user_torque=self.previous_user_torque(),
             hold_integral_rate=hold.hold_integral_rate if p.hold_integral else 0.0,
             hold_integral_limit=hold.hold_integral_limit,
+            acceleration=p.acceleration,
         )
         self.set_controller(self.controller)
 

@@ -27,8 +27,11 @@ trees:
               name: lift lid
               params: {pivot: [0.040, 0.0, 0.0255], axis: [-1.0, 0.0, 0.0], angle_deg: 108.0,
                        turn_hand: false, tolerance: 0.01, speed: 0.08}
-          - GripperMove: {name: release tab, params: {width: 0.08, speed: 0.1}}
-          - MoveLinear: {name: back off, params: {axis: z, frame: board, distance: 0.08, tolerance: 0.01, speed: 0.15}}
+          # 10 mm clear of the tab's ends (20 mm between the fingers) on either side: enough to
+          # back off straight up (fully open, 0.08 m, took 0.6 s)
+          - GripperMove: {name: release tab, params: {width: 0.04, speed: 0.1}}
+          - MoveLinear: {name: back off, params: {axis: z, frame: board, distance: 0.08, tolerance: 0.01, speed: 0.25, acceleration: 2.0,
+                                                  settle: false}}
           # the lid now stands up behind the cells: the planner keeps out of it
           - UpdateWorld: {name: lid is open, params: {add: [lid_open], remove: [lid_tab]}}
   cell:
@@ -63,7 +66,8 @@ trees:
           - ObserveFeature: {name: hole seen, params: {task: "${hole}", axes: [y], sigma: 0.0005}}
           - GripperMove: {name: release, params: {width: 0.03, speed: 0.1}}
           - UpdateWorld: {name: cell stored, params: {add: ["cell_in_${hole}"]}}
-          - MoveLinear: {name: retreat, params: {axis: z, frame: board, distance: 0.06, speed: 0.15}}
+          - MoveLinear: {name: retreat, params: {axis: z, frame: board, distance: 0.06, speed: 0.25, acceleration: 2.0,
+                                                  settle: false}}
   pick_cell:
     params: {cell: battery_1, turns: []}
     root:
@@ -76,10 +80,10 @@ trees:
               name: over cell
               params: {task: "${cell}", height: 0.08, turns_deg: "${turns}", symmetric: true,
                        symmetric_policy: fallback}
-          - MoveLinear: {name: down to cell, params: {axis: z, frame: board, distance: -0.08, speed: 0.1}}
+          - MoveLinear: {name: down to cell, params: {axis: z, frame: board, distance: -0.08, speed: 0.12, acceleration: 1.0}}
           - Grasp: {name: grasp cell, params: {width: 0.0145, force: 30.0, eps: 0.002}}
           - PullOut: {name: pull cell, params: {distance: 0.03, force: 10.0}}
-          - MoveLinear: {name: lift cell, params: {axis: z, frame: board, distance: 0.03, speed: 0.1}}
+          - MoveLinear: {name: lift cell, params: {axis: z, frame: board, distance: 0.03, speed: 0.2, acceleration: 1.5}}
   insert_cell:
     params: {hole: storage_1}
     root:

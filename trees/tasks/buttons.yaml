@@ -10,7 +10,7 @@ trees:
       sequence:
         name: press ${button}
         children:
-          - GripperMove: {params: {width: 0.0}}
+          - GripperMove: {params: {width: 0.0, speed: 0.1}}
           - MoveToTaskPose: {params: {task: "${button}", height: 0.05}}
           # down to 2 mm above the cap: the line ends in free space (the board's height is
           # known by touch), so its integral may take out the few mm that the arm's friction
@@ -19,7 +19,8 @@ trees:
           - MoveLinear: {params: {axis: z, frame: board, distance: -0.05, speed: 0.1,
                                   tolerance: 0.005}}
           - PressButton: {params: {force: "${force}", hold_s: 0.3, reached: 0.8}}
-          - MoveLinear: {name: retreat, params: {axis: z, frame: board, distance: 0.05, speed: 0.15}}
+          - MoveLinear: {name: retreat, params: {axis: z, frame: board, distance: 0.05, speed: 0.25, acceleration: 2.0,
+                                                  settle: false}}
   press_blue_alone:
     root:
       sequence:

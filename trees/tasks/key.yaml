@@ -40,7 +40,8 @@ trees:
           - Turn: {name: turn key, params: {angle_deg: "${angle_deg}"}}
           - GripperMove: {name: release key, params: {width: 0.03, speed: 0.1}}
           - UpdateWorld: {name: key in lock, params: {add: [key_in_lock]}}
-          - MoveLinear: {name: retreat, params: {axis: z, frame: board, distance: 0.06, speed: 0.15}}
+          - MoveLinear: {name: retreat, params: {axis: z, frame: board, distance: 0.06, speed: 0.25, acceleration: 2.0,
+                                                  settle: false}}
   pick_key:
     params: {key: key}
     root:
@@ -53,9 +54,9 @@ trees:
               name: over key
               params: {task: "${key}", height: 0.06, symmetric: true, wrist_room_deg: -100.0,
                        nearest: home}
-          - MoveLinear: {name: down to key, params: {axis: z, frame: board, distance: -0.06, speed: 0.1}}
+          - MoveLinear: {name: down to key, params: {axis: z, frame: board, distance: -0.06, speed: 0.12, acceleration: 1.0}}
           - Grasp: {name: grasp key, params: {width: 0.003, force: 60.0, eps: 0.0025}}
-          - MoveLinear: {name: lift key, params: {axis: z, frame: board, distance: 0.06, speed: 0.1}}
+          - MoveLinear: {name: lift key, params: {axis: z, frame: board, distance: 0.06, speed: 0.2, acceleration: 1.5}}
   insert_key:
     params: {lock: keyhole}
     root:

@@ -1,0 +1,200 @@
+# The whole board for speed (issue 15): the tasks of taskboard.yaml in the same order (the
+# firmware's only constraints: the blue button first, with key and plug at home; red last),
+# with what overlaps where it safely can, and shorter approaches:
+# - the fingers open (or close, for a button) while the arm moves over the next part: the
+#   planner checked the motion at the fingers' width when it started, so a gripper that opens
+#   on the way is a few mm wider than the path it checked (the approaches keep 3-5 cm above
+#   the parts, the obstacles are padded 1 cm);
+# - the hand stops 4-5 cm above the plug and the cells instead of 6-8 cm (the key's and the
+#   buttons' approaches stay: 4 cm above the key is inside the planner's keep-out box around
+#   its holder, and 3 cm above a button a line was blocked 6 mm short), and backs off 4 cm after
+#   a task instead of 5-6 cm (the pads are 22 mm tall; the key's bow stands 24 mm).
+# The insertions (Algorithm 1), the lid and the localization are taskboard.yaml's own. The
+# default tree stays taskboard.yaml: `rgc bench rgc:taskboard_fast.yaml` compares the two.
+include: [tasks/localize.yaml, tasks/buttons.yaml, tasks/key.yaml, tasks/plug.yaml,
+          tasks/batteries.yaml]
+main: taskboard_fast
+trees:
+  taskboard_fast:
+    root:
+      sequence:
+        name: taskboard fast
+        children:
+          - subtree: {tree: localize}
+          - subtree: {tree: fast_press_button, name: start, params: {button: button_blue}}
+          - subtree: {tree: fast_key}
+          - subtree: {tree: fast_plug}
+          - subtree: {tree: fast_batteries}
+          - subtree: {tree: fast_press_button, name: stop, params: {button: button_red}}
+          - MoveHome: {name: home}
+  fast_press_button:
+    params: {button: button_blue}
+    root:
+      sequence:
+        name: press ${button}
+        children:
+          - parallel:
+              name: over ${button}, fingers closing
+              children:
+                - GripperMove: {name: close fingers, params: {width: 0.0, speed: 0.1}}
+                - MoveToTaskPose: {name: over button, params: {task: "${button}", height: 0.05}}
+          - MoveLinear: {name: down to button, params: {axis: z, frame: board, distance: -0.05,
+                                                        speed: 0.1, tolerance: 0.005}}
+          - PressButton: {params: {hold_s: 0.3, reached: 0.8}}
+          - MoveLinear: {name: retreat, params: {axis: z, frame: board, distance: 0.04,
+                                                 speed: 0.25, acceleration: 2.0, settle: false}}
+  fast_key:
+    root:
+      sequence:
+        name: key
+        children:
+          - selector:
+              name: pick key
+              children:
+                - subtree: {tree: fast_pick_key, name: pick}
+                - sequence:
+                    name: pick again
+                    children:
+                      - subtree: {tree: relocalize}
+                      - subtree: {tree: fast_pick_key, name: pick}
+          - UpdateWorld: {name: key taken, params: {remove: [key_in_holder]}}
+          - selector:
+              name: insert key
+              children:
+                - subtree: {tree: insert_key, name: insert, params: {lock: keyhole}}
+                - sequence:
+                    name: insert again
+                    children:
+                      - subtree: {tree: back_off}
+                      - subtree: {tree: insert_key, name: insert, params: {lock: keyhole}}
+          - ObserveFeature: {name: keyhole seen, params: {task: keyhole, axes: [y], sigma: 0.0004}}
+          - Turn: {name: turn key, params: {angle_deg: -90.0}}
+          - GripperMove: {name: release key, params: {width: 0.03, speed: 0.1}}
+          - UpdateWorld: {name: key in lock, params: {add: [key_in_lock]}}
+          - MoveLinear: {name: retreat, params: {axis: z, frame: board, distance: 0.04,
+                                                 speed: 0.25, acceleration: 2.0, settle: false}}
+  fast_pick_key:
+    root:
+      sequence:
+        name: pick key
+        children:
+          - parallel:
+              name: over key, fingers opening
+              children:
+                - GripperMove: {name: open, params: {width: 0.03, speed: 0.1}}
+                - MoveToTaskPose:
+                    name: over key
+                    params: {task: key, height: 0.06, symmetric: true, wrist_room_deg: -100.0,
+                             nearest: home}
+          - MoveLinear: {name: down to key, params: {axis: z, frame: board, distance: -0.06,
+                                                     speed: 0.12, acceleration: 1.0}}
+          - Grasp: {name: grasp key, params: {width: 0.003, force: 60.0, eps: 0.0025}}
+          - MoveLinear: {name: lift key, params: {axis: z, frame: board, distance: 0.06,
+                                                  speed: 0.2, acceleration: 1.5}}
+  fast_plug:
+    root:
+      sequence:
+        name: plug
+        children:
+          - selector:
+              name: pick plug
+              children:
+                - subtree: {tree: fast_pick_plug, name: pick}
+                - sequence:
+                    name: pick again
+                    children:
+                      - subtree: {tree: relocalize}
+                      - subtree: {tree: fast_pick_plug, name: pick}
+          - UpdateWorld: {name: plug taken, params: {remove: [plug_start]}}
+          - selector:
+              name: insert plug
+              children:
+                - subtree: {tree: insert_plug, name: insert, params: {to: plug_target}}
+                - sequence:
+                    name: insert again
+                    children:
+                      - subtree: {tree: back_off}
+                      - subtree: {tree: insert_plug, name: insert, params: {to: plug_target}}
+          - ObserveFeature: {name: port seen, params: {task: plug_target, axes: [y], sigma: 0.0005}}
+          - GripperMove: {name: release plug, params: {width: 0.03, speed: 0.1}}
+          - UpdateWorld: {name: plug seated, params: {add: [plug_target]}}
+          - MoveLinear: {name: retreat, params: {axis: z, frame: board, distance: 0.04,
+                                                 speed: 0.25, acceleration: 2.0, settle: false}}
+  fast_pick_plug:
+    root:
+      sequence:
+        name: pick plug
+        children:
+          - parallel:
+              name: over plug, fingers opening
+              children:
+                - GripperMove: {name: open, params: {width: 0.03, speed: 0.1}}
+                - MoveToTaskPose:
+                    name: over plug
+                    params: {task: plug_start, height: 0.04, symmetric: true, nearest: home}
+          - MoveLinear: {name: down to plug, params: {axis: z, frame: board, distance: -0.04,
+                                                      speed: 0.12, acceleration: 1.0}}
+          - Grasp: {name: grasp plug, params: {width: 0.012, force: 60.0, eps: 0.002}}
+          - PullOut: {name: pull plug, params: {distance: 0.02}}
+          - MoveLinear: {name: lift plug, params: {axis: z, frame: board, distance: 0.04,
+                                                   speed: 0.2, acceleration: 1.5}}
+  fast_cell:
+    params: {cell: battery_1, hole: storage_1, turns: []}
+    root:
+      sequence:
+        name: ${cell} to ${hole}
+        children:
+          - selector:
+              name: pick ${cell}
+              children:
+                - subtree: {tree: fast_pick_cell, name: pick, params: {cell: "${cell}", turns: "${turns}"}}
+                - sequence:
+                    name: pick again
+                    children:
+                      - subtree: {tree: relocalize}
+                      - subtree: {tree: fast_pick_cell, name: pick, params: {cell: "${cell}", turns: "${turns}"}}
+          - selector:
+              name: insert ${cell}
+              children:
+                - subtree: {tree: insert_cell, name: insert, params: {hole: "${hole}"}}
+                - sequence:
+                    name: insert again
+                    children:
+                      - subtree: {tree: back_off}
+                      - subtree: {tree: insert_cell, name: insert, params: {hole: "${hole}"}}
+          - ObserveFeature: {name: hole seen, params: {task: "${hole}", axes: [y], sigma: 0.0005}}
+          - GripperMove: {name: release, params: {width: 0.03, speed: 0.1}}
+          - UpdateWorld: {name: cell stored, params: {add: ["cell_in_${hole}"]}}
+          - MoveLinear: {name: retreat, params: {axis: z, frame: board, distance: 0.04,
+                                                 speed: 0.25, acceleration: 2.0, settle: false}}
+  fast_pick_cell:
+    params: {cell: battery_1, turns: []}
+    root:
+      sequence:
+        name: pick ${cell}
+        children:
+          - parallel:
+              name: over ${cell}, fingers opening
+              children:
+                - GripperMove: {name: open, params: {width: 0.024, speed: 0.1}}
+                - MoveToTaskPose:
+                    name: over cell
+                    params: {task: "${cell}", height: 0.05, turns_deg: "${turns}", symmetric: true,
+                             symmetric_policy: fallback}
+          - MoveLinear: {name: down to cell, params: {axis: z, frame: board, distance: -0.05,
+                                                      speed: 0.12, acceleration: 1.0}}
+          - Grasp: {name: grasp cell, params: {width: 0.0145, force: 30.0, eps: 0.002}}
+          - PullOut: {name: pull cell, params: {distance: 0.03, force: 10.0}}
+          - MoveLinear: {name: lift cell, params: {axis: z, frame: board, distance: 0.03,
+                                                   speed: 0.2, acceleration: 1.5}}
+  fast_batteries:
+    root:
+      sequence:
+        name: batteries
+        children:
+          - subtree: {tree: open_lid}
+          - subtree: {tree: fast_cell, name: cell 1, params: {cell: battery_1, hole: storage_1}}
+          - subtree:
+              tree: fast_cell
+              name: cell 2
+              params: {cell: battery_2, hole: storage_2, turns: [-40.0, 40.0]}
