@@ -1,6 +1,10 @@
 # Motion: trajectories, the joint trajectory controller, IK and the planner. SI units.
 trajectory:
-  # Fractions of Franka's velocity, acceleration and jerk limits (configs/robot.yaml).
+  # Fractions of Franka's velocity, acceleration and jerk limits (configs/robot.yaml). Chosen
+  # (issue 15) a fifth under the velocity limit for the joint controller's overshoot: over a
+  # whole board (benchmarks/robot_limits.py, seed 424242, real) the joints reach 0.83 of their
+  # velocity limits, the torques 0.61. The motions are short (0.3-1 s), so the acceleration
+  # and jerk set most of their time (0.5/0.3/0.1 before).
   velocity_scale: 0.8
   acceleration_scale: 0.6
   jerk_scale: 0.3

@@ -13,9 +13,9 @@ Vec7 = tuple[float, float, float, float, float, float, float]
 
 @dataclass(frozen=True)
 class TrajectoryParams:
-    velocity_scale: float = field(default=0.5, metadata=bounds(lo=0.0, hi=1.0, open_lo=True))
-    acceleration_scale: float = field(default=0.3, metadata=bounds(lo=0.0, hi=1.0, open_lo=True))
-    jerk_scale: float = field(default=0.1, metadata=bounds(lo=0.0, hi=1.0, open_lo=True))
+    velocity_scale: float = field(default=0.8, metadata=bounds(lo=0.0, hi=1.0, open_lo=True))
+    acceleration_scale: float = field(default=0.6, metadata=bounds(lo=0.0, hi=1.0, open_lo=True))
+    jerk_scale: float = field(default=0.3, metadata=bounds(lo=0.0, hi=1.0, open_lo=True))
 
 
 @dataclass(frozen=True)

@@ -96,6 +96,39 @@ def test_a_goal_inside_the_obstacle_is_refused_with_the_colliding_pair(setup) ->
         planner.plan(model.home_q, q)
 
 
+def _grazing(model: RobotModel, checker: CollisionChecker) -> np.ndarray:
+    """Home swung towards the pillar until 0.01 rad past its padded model's first touch."""
+    q = model.home_q.copy()
+    while not checker.in_collision(q, 0.08):
+        q[0] += 0.002
+    q[0] += 0.01
+    return q
+
+
+def test_a_start_just_in_collision_is_left_to_a_free_configuration_nearby(setup) -> None:
+    model, checker, planner, _ = setup
+    q = _grazing(model, checker)
+    path = planner.plan(q, model.home_q)
+    np.testing.assert_allclose(path.waypoints[0], q)  # from where the arm stands
+    free = path.waypoints[1]
+    assert not checker.in_collision(free, 0.08)
+    assert np.abs(free - q).max() <= planner.params.start_escape
+    assert all(not checker.in_collision(w, 0.08) for w in path.waypoints[1:])
+
+
+def test_a_start_deep_in_collision_or_with_no_escape_is_refused(setup) -> None:
+    model, checker, planner, cfg = setup
+    q = model.home_q.copy()
+    q[0] += 0.5  # well inside the pillar
+    with pytest.raises(
+        PlanningError, match=r"start configuration is in collision: .*pillar.*no free"
+    ):
+        planner.plan(q, model.home_q)
+    strict = Planner(checker, dataclasses.replace(cfg.planner, start_escape=0.0))
+    with pytest.raises(PlanningError, match=r"start configuration is in collision: .*pillar$"):
+        strict.plan(_grazing(model, checker), model.home_q)
+
+
 # -- the world state and the cached robot geometry ---------------------------------------------
 
 #: where the board lies in these tests (as tests/skills' BOARD)

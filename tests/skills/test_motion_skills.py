@@ -188,6 +188,36 @@ def test_move_linear_goes_distance_along_the_board_axis(model, configs, axis, di
     assert cell.ctx.records["line"].t_end - cell.ctx.records["line"].t_start >= c.duration
 
 
+def test_an_acceleration_shortens_the_lines_ramps(model, configs) -> None:
+    """6 cm at 0.25 m/s: 0.60 s ramping in 0.25 s as before, 0.47 s at 2 m/s^2."""
+    durations = []
+    for acceleration in (None, 2.0):
+        cell = make_cell(model, configs)
+        node = _line(cell, axis="z", distance=0.06, speed=0.25, acceleration=acceleration)
+        tick(node, cell.robot, max_ticks=2)
+        durations.append(_line_controller(cell).duration)
+    assert durations[0] == pytest.approx(0.60, abs=0.01)
+    assert durations[1] == pytest.approx(0.465, abs=0.01)
+
+
+@pytest.mark.parametrize("settle", [True, False])
+def test_a_line_without_settle_arrives_with_the_arm_still_moving(model, configs, settle) -> None:
+    cell = make_cell(model, configs)
+    goal = model.fk(cell.robot.q)
+    goal[:3, 3] += 0.03 * TILTED_BOARD[:3, 2]
+    node = _line(cell, axis="z", distance=0.03, settle=settle)
+    node.tick_once()
+    q_goal = solve_ik(model, goal, cell.robot.q, configs.motion.ik).q
+
+    def at_the_end_turning_the_wrist(robot) -> None:  # on the line's end, joint 7 still turning
+        robot.q = q_goal.copy()
+        robot.dq = np.array([0.0] * 6 + [0.08])
+
+    cell.robot.motion = at_the_end_turning_the_wrist
+    status = tick(node, cell.robot, max_ticks=100)  # 1 s: the line's profile has run
+    assert status == (Status.RUNNING if settle else Status.SUCCESS)
+
+
 def test_move_linear_in_the_tool_frame_follows_the_hand_axis(model, configs) -> None:
     cell = make_cell(model, configs)
     start = model.fk(cell.robot.q)

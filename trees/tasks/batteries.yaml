@@ -103,13 +103,13 @@ trees:
                   # top edge on a straight joint-space segment (and knocks the lid shut)
                   params: {task: "${hole}", height: 0.032, symmetric: true}
               # a light spiral on the hole's rim until the cell drops in (a cell shifts in
-              # the grip: a wider search); the cell's end meets the rim about 9.5 mm below
-              # the start
+              # the grip: a wider search); the cell's end meets the rim 5.8-9.5 mm below the
+              # start (a rest shallower than 2 mm is the cell in the air)
               - Insert:
                   name: insert
                   params: {pcac: insert_battery, z_lim: 0.026, t_lim: 3.0, search: spiral,
                            search_force: 3.0, search_pitch: 0.0015, search_speed: 0.005,
-                           drop: 0.0015, search_radius_max: 0.005, rest_from: 0.005,
+                           drop: 0.0015, search_radius_max: 0.005, rest_from: 0.002,
                            timeout_s: 14.0}
   batteries:
     root:

@@ -75,7 +75,7 @@ trees:
                            symmetric: true, wrist_room_deg: -100.0}
               # on the cylinder's top, a light spiral in the hole's plane, sized from the
               # belief's uncertainty, until the tip drops into the keyway; the tip meets the
-              # cylinder 8.6-9.0 mm below the start (a rest at 0.1 mm is the key in the air).
+              # cylinder 2.5-9.0 mm below the start (a rest at 0.1 mm is the key in the air).
               # In, the key is at 23.1-23.6 mm within 0.5 s and creeps on to about 23.8 mm
               # under the wiggle (seed 9306, real): 23.0 mm is in (the turn goes on pressing
               # it home); at 23.8 mm, 2 of 3 insertions there timed out 0.1-0.5 mm short
@@ -83,7 +83,7 @@ trees:
                   name: insert
                   params: {pcac: insert_key, z_lim: 0.023, t_lim: 6.0, search: spiral,
                            search_force: 3.0, search_pitch: 0.0005, search_speed: 0.005,
-                           drop: 0.006, rest_from: 0.005, timeout_s: 28.0}
+                           drop: 0.006, rest_from: 0.001, timeout_s: 28.0}
   key_alone:
     root:
       sequence:
