@@ -14,7 +14,11 @@ from trees.export import to_xml
 from trees.paths import DEFAULT_TREE, TREES_DIR
 from trees.spec import NodeSpec, parse_tree_file
 
-SHIPPED = [DEFAULT_TREE, *sorted((TREES_DIR / "tasks").glob("*.yaml"))]
+SHIPPED = [
+    DEFAULT_TREE,
+    TREES_DIR / "taskboard_fast.yaml",
+    *sorted((TREES_DIR / "tasks").glob("*.yaml")),
+]
 
 
 def _shape(spec: NodeSpec) -> tuple:

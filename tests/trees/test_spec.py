@@ -129,13 +129,17 @@ def test_includes_bring_their_trees(tmp_path: Path) -> None:
     assert any(n.skill == "PressButton" for n in tf.root.iterate())
 
 
-SHIPPED = [TREES_DIR / "taskboard.yaml", *sorted((TREES_DIR / "tasks").glob("*.yaml"))]
+SHIPPED = [
+    *sorted(TREES_DIR.glob("taskboard*.yaml")),
+    *sorted((TREES_DIR / "tasks").glob("*.yaml")),
+]
 
 
 def test_the_shipped_trees_are_there() -> None:
     names = {p.name for p in SHIPPED if p.is_file()}
     assert names == {
         "taskboard.yaml",
+        "taskboard_fast.yaml",
         "localize.yaml",
         "buttons.yaml",
         "key.yaml",
