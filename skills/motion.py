@@ -3,6 +3,8 @@ straight approach and retreat lines, and back home."""
 
 from __future__ import annotations
 
+import dataclasses
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Literal
 
@@ -19,6 +21,9 @@ from skills.context import SkillConfigs
 from skills.joint_motion import JointMotion
 from skills.registry import register
 from skills.task_poses import base_T_task
+
+#: how far (rad, any joint) the approach's end may be from the goal configuration by IK
+APPROACH_STEP_RAD = 0.5
 
 POSE_PORT = PortInformation(data_type=np.ndarray, description="4x4 pose (base frame)")
 OFFSET_PORT = PortInformation(
@@ -86,6 +91,16 @@ class MoveToTaskPoseParams(SkillParams):
         unit="deg",
         lo=-300.0,
         hi=300.0,
+    )
+    approach: float = param(
+        0.0,
+        doc="the straight line along the board's normal that follows (MoveLinear down to the "
+        "part): a configuration is taken only if the pose this much lower is in reach from it "
+        "too, by IK within 0.5 rad of it (a button 29 cm from the base took the elbow to its "
+        "limit 6.6 mm above the cap); 0: no check",
+        unit="m",
+        lo=0.0,
+        hi=0.5,
     )
     nearest: Literal["current", "home"] = param(
         "current",
@@ -156,14 +171,19 @@ class MoveToTaskPose(JointMotion):
         q_ref = model.home_q if p.nearest == "home" else state.q
         if p.nearest == "home":
             R_now = model.fk(model.home_q)[:3, :3]
+        checks: list[Callable[[np.ndarray, np.ndarray], bool]] = []
+        if p.planned:
+            checker = self.ctx.planner(board).checker
+            checks.append(lambda q, _, w=state.gripper_width: not checker.in_collision(q, w))
+        if p.approach > 0.0:
+            checks.append(lambda q, pose: self._approach_in_reach(q, pose, board))
         for pose in candidates:
             rng = np.random.default_rng(round(state.t * 1000))
             accept = None
-            if p.planned:
-                checker = self.ctx.planner(board).checker
+            if checks:
 
-                def accept(q, checker=checker, w=state.gripper_width):
-                    return not checker.in_collision(q, w)
+                def accept(q, pose=pose):
+                    return all(check(q, pose) for check in checks)
 
             try:
                 q = solve_ik(model, pose, q_ref, self.ctx.motion.ik, rng=rng, accept=accept).q
@@ -188,6 +208,18 @@ class MoveToTaskPose(JointMotion):
         if best is None:
             raise SkillFailure("no reachable goal: " + "; ".join(reasons))
         return best[0], best[1]
+
+    def _approach_in_reach(self, q: np.ndarray, pose: np.ndarray, board: np.ndarray) -> bool:
+        """The pose ``approach`` m lower along the board's normal has an IK solution near ``q``
+        (the line that follows moves the arm continuously from it)."""
+        end = pose.copy()
+        end[:3, 3] -= self.params.approach * board[:3, 2]
+        params = dataclasses.replace(self.ctx.motion.ik, seeds=1, extra_seeds=0, q7_samples=0)
+        try:
+            q_end = solve_ik(self.ctx.model, end, q, params).q
+        except IkError:
+            return False
+        return float(np.max(np.abs(q_end - q))) <= APPROACH_STEP_RAD
 
 
 @dataclass(frozen=True)

@@ -37,7 +37,10 @@ trees:
               name: over ${button}, fingers closing
               children:
                 - GripperMove: {name: close fingers, params: {width: 0.0, speed: 0.1}}
-                - MoveToTaskPose: {name: over button, params: {task: "${button}", height: 0.05}}
+                - MoveToTaskPose:
+                    name: over button
+                    params: {task: "${button}", height: 0.05, approach: 0.048, symmetric: true,
+                             symmetric_policy: fallback}
           - MoveLinear: {name: down to button, params: {axis: z, frame: board, distance: -0.05,
                                                         speed: 0.1, tolerance: 0.005}}
           - PressButton: {params: {hold_s: 0.3, reached: 0.8}}

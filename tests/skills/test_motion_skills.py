@@ -146,6 +146,22 @@ def test_a_goal_out_of_reach_fails_with_no_reachable_goal(model, configs) -> Non
     assert cell.observer.controllers == []
 
 
+@pytest.mark.parametrize(("approach", "reached"), [(0.048, True), (0.45, False)])
+def test_an_approach_out_of_reach_refuses_the_goal(model, configs, approach, reached) -> None:
+    """The button's 5 cm above, its line down to 2 mm above the cap reachable from there; a
+    line 45 cm down (through the table) is not, within 0.5 rad of the goal configuration."""
+    cell = make_cell(model, configs)
+    node = _to_task(cell, task="button_red", height=0.05, planned=False, approach=approach)
+    status = tick(node, cell.robot, max_ticks=3)
+    if reached:
+        assert status == Status.RUNNING
+        _assert_pose_near(model.fk(_jtc(cell).trajectory.q[-1]), node.goal_pose, mm=0.05)
+    else:
+        assert status == Status.FAILURE
+        assert cell.ctx.records["to_task"].message.startswith("no reachable goal: the ")
+        assert cell.observer.controllers == []
+
+
 def test_move_to_task_pose_without_a_board_pose_fails_naming_the_port(model, configs) -> None:
     cell = make_cell(model, configs)
     node = _to_task(cell, board=None, task="button_blue", planned=False)

@@ -11,7 +11,11 @@ trees:
         name: press ${button}
         children:
           - GripperMove: {params: {width: 0.0, speed: 0.1}}
-          - MoveToTaskPose: {params: {task: "${button}", height: 0.05}}
+          # the closed fingers press a round cap the same way half turned: that way where the
+          # nominal one cannot reach down to the cap (the elbow at its limit, the board near
+          # the base)
+          - MoveToTaskPose: {params: {task: "${button}", height: 0.05, approach: 0.048,
+                                      symmetric: true, symmetric_policy: fallback}}
           # down to 2 mm above the cap: the line ends in free space (the board's height is
           # known by touch), so its integral may take out the few mm that the arm's friction
           # leaves sideways (a press 2.6 mm off the cap's centre lands a pad on the bezel, the
