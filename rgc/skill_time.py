@@ -9,8 +9,9 @@ children's earlier attempts: what the retries cost. Skill nodes are grouped by t
 without the ``#n`` of a repeated node (a fallback's second pick), so the median is over the
 runs in which the skill ran at all. The shares are of the summed trial times, so the skills
 that a few long runs spend their time in weigh as they should. In a tree without Parallel nodes
-(the shipped ones) skills never overlap, so the shares add up to the trial time less what ran
-between skills.
+(taskboard.yaml) skills never overlap, so the shares add up to the trial time less what ran
+between skills; under a Parallel (taskboard_fast.yaml's fingers opening while the arm
+approaches) each child counts its own time, and the shares add up to more.
 """
 
 from __future__ import annotations
