@@ -3,7 +3,8 @@
     tau = M(q) ddq_d + C(q, dq) dq + g(q) + K (q_d - q) + D (dq_d - dq) [+ K_I int (q_d - q)]
 
 The feed-forward term is computed by recursive Newton-Euler at the measured state; D damps
-every mode of the arm's inertia at start and K with ``zeta`` (``modal_damping``). Damping per
+every mode of the arm's inertia and K with ``zeta`` (``modal_damping``), from the inertia where
+the arm is, every ``DAMPING_PERIOD`` cycles. Damping per
 joint, D_i = 2 zeta sqrt(K_i M_ii), overdamps the modes whose inertia is far below the
 diagonal's: near q2 = 0, where joints 1 and 3 align, their counter-rotation got 1.8-2.8 times
 the rate a 1 kHz loop can damp, and oscillated at 13-15 rad/s (seed 9320, `real`). After the
@@ -27,6 +28,12 @@ from control.saturation import TorqueLimiter, check_state
 from control.trajectory import JointTrajectory
 
 Vec = NDArray[np.float64]
+
+
+#: cycles between the damping's updates from the arm's inertia where it is: D from a motion's
+#: start damped its end 2.6 times past what the 1 kHz loop can (seed 9411: from q2 = 1.72 to
+#: 0.15, joints 1 and 3 at 7-10 rad/s); an update costs about 0.25 ms
+DAMPING_PERIOD = 20
 
 
 def modal_damping(M: NDArray[np.float64], K: Vec, zeta: float) -> NDArray[np.float64]:
@@ -70,6 +77,7 @@ class JointTrajectoryController:
             model.tau_max, model.arm.torque_rate_limit, trajectory.dt, previous_user_torque
         )
         self.t0: float | None = None
+        self._cycles = 0
         self.t = 0.0
         self._a = np.zeros(model.model.nv)
         self.tracking_error = np.zeros(N_ARM)
@@ -89,8 +97,10 @@ class JointTrajectoryController:
         check_state(state)
         if self.t0 is None:
             self.t0 = state.t
+        if self._cycles % DAMPING_PERIOD == 0:
             M = self.model.mass_matrix(state.q, state.gripper_width)
             self.D = modal_damping(M, self.K, self._zeta)
+        self._cycles += 1
         self.t = state.t - self.t0
         q_d, dq_d, ddq_d = self.trajectory.sample(self.t)
         m, d = self.model.model, self.model.data

@@ -11,7 +11,7 @@ import pytest
 
 from control.gravity import GravityCompensation
 from control.interfaces import RobotState
-from control.joint_controller import JointTrajectoryController, modal_damping
+from control.joint_controller import DAMPING_PERIOD, JointTrajectoryController, modal_damping
 from control.model import RobotModel
 from control.motion_config import load_motion_config
 from control.pcac import Pcac
@@ -105,6 +105,33 @@ def test_joint_damping_damps_every_mode_critically_near_the_shoulder_singularity
     dt = 0.001
     assert rates(D).max() * dt < 0.5
     assert rates(np.diag(2 * np.sqrt(K * np.diag(M)))).max() * dt > 2.0  # per joint: unstable
+
+
+def test_the_joint_damping_follows_the_inertia_where_the_arm_is(model) -> None:
+    """Seed 9411's motion from q2 = 1.72 to 0.15: D from its start damped its end at 2.6 per
+    cycle; the controller's D is updated from the inertia where the arm is."""
+    cfg = load_motion_config()
+    q_a = np.array([-1.32, 1.719, 1.55, -2.228, -1.701, 1.501, -1.607])
+    q_b = np.array([-0.363, 0.148, 0.275, -2.569, -0.086, 2.71, 0.619])
+    jtc = JointTrajectoryController(
+        model, plan_trajectory(model, [q_a, q_b], cfg.trajectory), cfg.joint_controller
+    )
+    K = np.asarray(cfg.joint_controller.stiffness)
+
+    def state(t: float, q: np.ndarray) -> RobotState:
+        z = np.zeros(7)
+        return RobotState(t=t, q=q, dq=z, tau_measured=z, tau_commanded=z, gripper_width=0.0)
+
+    jtc.compute(state(0.0, q_a))
+    np.testing.assert_allclose(jtc.D, modal_damping(model.mass_matrix(q_a, 0.0), K, 1.0))
+    for i in range(1, DAMPING_PERIOD + 1):
+        jtc.compute(state(i * 0.001, q_b))
+    D_b = modal_damping(model.mass_matrix(q_b, 0.0), K, 1.0)
+    np.testing.assert_allclose(jtc.D, D_b)
+    L_inv = np.linalg.inv(np.linalg.cholesky(model.mass_matrix(q_b, 0.0)))
+    start_D = modal_damping(model.mass_matrix(q_a, 0.0), K, 1.0)
+    assert np.linalg.eigvalsh(L_inv @ start_D @ L_inv.T).max() * 0.001 > 2.0  # unstable there
+    assert np.linalg.eigvalsh(L_inv @ D_b @ L_inv.T).max() * 0.001 < 0.5
 
 
 def test_pcac_presses_a_rigid_surface_with_the_desired_force(surface_world, model) -> None:

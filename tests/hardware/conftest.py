@@ -113,10 +113,11 @@ def move_to_ready(
     point travels.
 
     franka-sim starts with joints 1 and 3 in line (q2 = 0), where the joint trajectory
-    controller's per-joint damping (from the mass matrix's diagonal) leaves their counter-
-    rotation underdamped and, with the network loop's delay, oscillating; a user starts from
-    the ready pose, and so do these tests. (A modal damping of the joint controller held there,
-    but made the simulated arm unstable in a touch's approach: reverted.)
+    controller's per-joint damping (from the mass matrix's diagonal) could not damp their
+    counter-rotation and, with the network loop's delay, oscillated; a user starts from the
+    ready pose, and so do these tests. (An earlier modal damping held there but was reverted
+    for a touch's approach that went unstable in simulation; issue 15's, the factorization
+    design computed once at the motion's start, ran 96 whole-board runs without one.)
     """
     import dataclasses
 
