@@ -4,10 +4,10 @@
 
 The feed-forward term is computed by recursive Newton-Euler at the measured state; D damps
 every mode of the arm's inertia and K with ``zeta`` (``modal_damping``), from the inertia where
-the arm is, every ``DAMPING_PERIOD`` cycles. Damping per
-joint, D_i = 2 zeta sqrt(K_i M_ii), overdamps the modes whose inertia is far below the
-diagonal's: near q2 = 0, where joints 1 and 3 align, their counter-rotation got 1.8-2.8 times
-the rate a 1 kHz loop can damp, and oscillated at 13-15 rad/s (seed 9320, `real`). After the
+the arm is, every ``DAMPING_PERIOD`` cycles. Damping per joint, D_i = 2 zeta sqrt(K_i M_ii),
+gives a mode whose inertia is far below the diagonal's a rate past what the loop can apply:
+near q2 = 0, where joints 1 and 3 align, their counter-rotation got 1.8-2.8 per 1 ms cycle
+(the discrete limit is 2) and oscillated at 13-15 rad/s (seed 9320, `real`). After the
 trajectory's end it holds the last point; there an integral term (``hold_integral_rate`` times
 K, clamped to ``hold_integral_limit``) takes out the steady error that joint friction and a
 model's mass errors leave (K e alone must exceed the friction: 0.3 Nm on joint 7 at 50 Nm/rad

@@ -324,9 +324,10 @@ class Planner:
         q = np.fromiter((state[i] for i in range(N_ARM)), dtype=float, count=N_ARM)
         return not self.checker.in_collision(q, self.width)
 
-    def _check_endpoint(self, name: str, q: Vec) -> Vec:
+    def _check_endpoint(self, name: str, q: Vec, seed: int | None = None) -> Vec:
         """Refuse an end outside the joint limits or in collision; an end within the planning
-        margin of a limit is moved onto the margin (a few mrad)."""
+        margin of a limit is moved onto the margin (a few mrad). With a ``seed`` (the start),
+        an end in collision is left for a free configuration nearby (``_escape``)."""
         model = self.checker.model
         # a measured configuration may sit a hair past a limit (the limits are soft
         # constraints in simulation, and encoders have noise): up to 20 mrad is clipped
@@ -334,9 +335,12 @@ class Planner:
             raise PlanningError(f"the {name} configuration is outside the joint limits")
         pair = self.checker.colliding_pair(q, self.width)
         if pair is not None:
-            raise PlanningError(
+            why = PlanningError(
                 f"the {name} configuration is in collision: {pair[0]} with {pair[1]}"
             )
+            if seed is None:
+                raise why
+            return self._escape(q, seed, why)
         return np.clip(q, self.lo, self.hi)
 
     def _escape(self, q_start: Vec, seed: int, why: PlanningError) -> Vec:
@@ -370,15 +374,9 @@ class Planner:
         self.width = width
         q_start = np.asarray(q_start, dtype=float)
         q_goal = np.asarray(q_goal, dtype=float)
+        q_start_in = self._check_endpoint("start", q_start, seed)
         q_goal_in = self._check_endpoint("goal", q_goal)
-        escape = None
-        try:
-            q_start_in = self._check_endpoint("start", q_start)
-        except PlanningError as exc:
-            if "in collision" not in str(exc):
-                raise
-            escape = self._escape(q_start, seed, exc)
-            q_start_in = escape
+        escaped = self.checker.in_collision(q_start, self.width)
         checks0 = self.checker.checks
         t0 = time.perf_counter()
         ou.RNG.setSeed(int(seed) + 1)  # 0 is not a valid OMPL seed
@@ -410,7 +408,7 @@ class Planner:
         path = ss.getSolutionPath()
         waypoints = np.array([[s[i] for i in range(N_ARM)] for s in path.getStates()])
         waypoints[0], waypoints[-1] = q_start_in, q_goal_in
-        if escape is not None:  # from where the arm stands, straight to the free start
+        if escaped:  # from where the arm stands, straight to the free start
             waypoints = np.vstack([np.clip(q_start, self.lo, self.hi), waypoints])
         return PlannedPath(
             waypoints=waypoints,
