@@ -228,6 +228,8 @@ def test_rgc_run_on_the_robot_locates_the_board_in_a_recording(sim, tmp_path, mo
     # damping's counter-rotation of the two, under franka-sim's loop delay, held the hand in
     # 2 of 3 runs and oscillated into joint 3's velocity limit in the third (README: Running on
     # a real Franka); the run's IK then stays in that way, nearest the present configuration.
+    # (With issue 15's modal damping the run's own move there from the ready pose, q2 = 0.1,
+    # held in 8 runs of 8 without this pre-move; it stays for the slow loop's sake.)
     from control.analytic_ik import franka_ik
 
     overhead = load_detector_config().overhead.T
