@@ -19,7 +19,8 @@ trees:
                                                     speed: 0.1, hold_integral: false}}
           - Grasp: {name: grasp tab, params: {width: 0.020, force: 10.0, eps: 0.002}}
           # the latch: push the tab 4 mm towards the hinge, then turn the lid about it
-          - MoveLinear: {name: unlatch, params: {axis: y, frame: board, distance: 0.004, speed: 0.01}}
+          - MoveLinear: {name: unlatch, params: {axis: y, frame: board, distance: 0.004,
+                                                 speed: 0.01}}
           # past vertical, where gravity keeps the lid open. The pinch across the tab's ends
           # is a pivot parallel to the hinge: the hand keeps looking down and the tab turns
           # between the fingers.
@@ -30,7 +31,8 @@ trees:
           # 10 mm clear of the tab's ends (20 mm between the fingers) on either side: enough to
           # back off straight up (fully open, 0.08 m, took 0.6 s)
           - GripperMove: {name: release tab, params: {width: 0.04, speed: 0.1}}
-          - MoveLinear: {name: back off, params: {axis: z, frame: board, distance: 0.08, tolerance: 0.01, speed: 0.25, acceleration: 2.0,
+          - MoveLinear: {name: back off, params: {axis: z, frame: board, distance: 0.08,
+                                                  tolerance: 0.01, speed: 0.25, acceleration: 2.0,
                                                   settle: false}}
           # the lid now stands up behind the cells: the planner keeps out of it
           - UpdateWorld: {name: lid is open, params: {add: [lid_open], remove: [lid_tab]}}
@@ -66,8 +68,8 @@ trees:
           - ObserveFeature: {name: hole seen, params: {task: "${hole}", axes: [y], sigma: 0.0005}}
           - GripperMove: {name: release, params: {width: 0.03, speed: 0.1}}
           - UpdateWorld: {name: cell stored, params: {add: ["cell_in_${hole}"]}}
-          - MoveLinear: {name: retreat, params: {axis: z, frame: board, distance: 0.06, speed: 0.25, acceleration: 2.0,
-                                                  settle: false}}
+          - MoveLinear: {name: retreat, params: {axis: z, frame: board, distance: 0.06,
+                                                 speed: 0.25, acceleration: 2.0, settle: false}}
   pick_cell:
     params: {cell: battery_1, turns: []}
     root:
@@ -80,10 +82,12 @@ trees:
               name: over cell
               params: {task: "${cell}", height: 0.08, turns_deg: "${turns}", symmetric: true,
                        symmetric_policy: fallback}
-          - MoveLinear: {name: down to cell, params: {axis: z, frame: board, distance: -0.08, speed: 0.12, acceleration: 1.0}}
+          - MoveLinear: {name: down to cell, params: {axis: z, frame: board, distance: -0.08,
+                                                      speed: 0.12, acceleration: 1.0}}
           - Grasp: {name: grasp cell, params: {width: 0.0145, force: 30.0, eps: 0.002}}
           - PullOut: {name: pull cell, params: {distance: 0.03, force: 10.0}}
-          - MoveLinear: {name: lift cell, params: {axis: z, frame: board, distance: 0.03, speed: 0.2, acceleration: 1.5}}
+          - MoveLinear: {name: lift cell, params: {axis: z, frame: board, distance: 0.03,
+                                                   speed: 0.2, acceleration: 1.5}}
   insert_cell:
     params: {hole: storage_1}
     root:

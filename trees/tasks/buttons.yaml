@@ -23,8 +23,8 @@ trees:
           - MoveLinear: {params: {axis: z, frame: board, distance: -0.05, speed: 0.1,
                                   tolerance: 0.005}}
           - PressButton: {params: {force: "${force}", hold_s: 0.3, reached: 0.8}}
-          - MoveLinear: {name: retreat, params: {axis: z, frame: board, distance: 0.05, speed: 0.25, acceleration: 2.0,
-                                                  settle: false}}
+          - MoveLinear: {name: retreat, params: {axis: z, frame: board, distance: 0.05,
+                                                 speed: 0.25, acceleration: 2.0, settle: false}}
   press_blue_alone:
     root:
       sequence:

@@ -40,8 +40,8 @@ trees:
           - Turn: {name: turn key, params: {angle_deg: "${angle_deg}"}}
           - GripperMove: {name: release key, params: {width: 0.03, speed: 0.1}}
           - UpdateWorld: {name: key in lock, params: {add: [key_in_lock]}}
-          - MoveLinear: {name: retreat, params: {axis: z, frame: board, distance: 0.06, speed: 0.25, acceleration: 2.0,
-                                                  settle: false}}
+          - MoveLinear: {name: retreat, params: {axis: z, frame: board, distance: 0.06,
+                                                 speed: 0.25, acceleration: 2.0, settle: false}}
   pick_key:
     params: {key: key}
     root:
@@ -54,9 +54,11 @@ trees:
               name: over key
               params: {task: "${key}", height: 0.06, symmetric: true, wrist_room_deg: -100.0,
                        nearest: home}
-          - MoveLinear: {name: down to key, params: {axis: z, frame: board, distance: -0.06, speed: 0.12, acceleration: 1.0}}
+          - MoveLinear: {name: down to key, params: {axis: z, frame: board, distance: -0.06,
+                                                     speed: 0.12, acceleration: 1.0}}
           - Grasp: {name: grasp key, params: {width: 0.003, force: 60.0, eps: 0.0025}}
-          - MoveLinear: {name: lift key, params: {axis: z, frame: board, distance: 0.06, speed: 0.2, acceleration: 1.5}}
+          - MoveLinear: {name: lift key, params: {axis: z, frame: board, distance: 0.06,
+                                                  speed: 0.2, acceleration: 1.5}}
   insert_key:
     params: {lock: keyhole}
     root:
@@ -78,7 +80,7 @@ trees:
               # cylinder 2.5-9.0 mm below the start (a rest at 0.1 mm is the key in the air).
               # In, the key is at 23.1-23.6 mm within 0.5 s and creeps on to about 23.8 mm
               # under the wiggle (seed 9306, real): 23.0 mm is in (the turn goes on pressing
-              # it home); at 23.8 mm, 2 of 3 insertions there timed out 0.1-0.5 mm short
+              # it home); at 23.8 mm, 2 of the 4 watched (seeds 9300, 9306) timed out 0.1-0.5 mm short
               - Insert:
                   name: insert
                   params: {pcac: insert_key, z_lim: 0.023, t_lim: 6.0, search: spiral,

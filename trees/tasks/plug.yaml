@@ -37,8 +37,8 @@ trees:
           - ObserveFeature: {name: port seen, params: {task: "${to}", axes: [y], sigma: 0.0005}}
           - GripperMove: {name: release plug, params: {width: 0.03, speed: 0.1}}
           - UpdateWorld: {name: plug seated, params: {add: ["${to}"]}}
-          - MoveLinear: {name: retreat, params: {axis: z, frame: board, distance: 0.06, speed: 0.25, acceleration: 2.0,
-                                                  settle: false}}
+          - MoveLinear: {name: retreat, params: {axis: z, frame: board, distance: 0.06,
+                                                 speed: 0.25, acceleration: 2.0, settle: false}}
   pick_plug:
     params: {from: plug_start}
     root:
@@ -49,10 +49,12 @@ trees:
           - MoveToTaskPose:
               name: over plug
               params: {task: "${from}", height: 0.06, symmetric: true, nearest: home}
-          - MoveLinear: {name: down to plug, params: {axis: z, frame: board, distance: -0.06, speed: 0.12, acceleration: 1.0}}
+          - MoveLinear: {name: down to plug, params: {axis: z, frame: board, distance: -0.06,
+                                                      speed: 0.12, acceleration: 1.0}}
           - Grasp: {name: grasp plug, params: {width: 0.012, force: 60.0, eps: 0.002}}
           - PullOut: {name: pull plug, params: {distance: 0.02}}
-          - MoveLinear: {name: lift plug, params: {axis: z, frame: board, distance: 0.04, speed: 0.2, acceleration: 1.5}}
+          - MoveLinear: {name: lift plug, params: {axis: z, frame: board, distance: 0.04,
+                                                   speed: 0.2, acceleration: 1.5}}
   insert_plug:
     params: {to: plug_target}
     root:
