@@ -24,6 +24,10 @@ from skills.task_poses import base_T_task
 
 #: how far (rad, any joint) the approach's end may be from the goal configuration by IK
 APPROACH_STEP_RAD = 0.5
+#: and how far from every joint limit it must stay: seed 3's end by IK at the elbow's limit
+#: less 0.01 rad stopped 4 mm short, the encoders reading 0.09 rad inside the limit (their
+#: offsets, the limit's soft contact)
+APPROACH_LIMIT_MARGIN_RAD = 0.1
 
 POSE_PORT = PortInformation(data_type=np.ndarray, description="4x4 pose (base frame)")
 OFFSET_PORT = PortInformation(
@@ -96,8 +100,8 @@ class MoveToTaskPoseParams(SkillParams):
         0.0,
         doc="the straight line along the board's normal that follows (MoveLinear down to the "
         "part): a configuration is taken only if the pose this much lower is in reach from it "
-        "too, by IK within 0.5 rad of it (a button 29 cm from the base took the elbow to its "
-        "limit 6.6 mm above the cap); 0: no check",
+        "too, by IK within 0.5 rad of it and 0.1 rad of the joint limits (a button 29 cm from "
+        "the base took the elbow to its limit 6.6 mm above the cap); 0: no check",
         unit="m",
         lo=0.0,
         hi=0.5,
@@ -214,7 +218,13 @@ class MoveToTaskPose(JointMotion):
         (the line that follows moves the arm continuously from it)."""
         end = pose.copy()
         end[:3, 3] -= self.params.approach * board[:3, 2]
-        params = dataclasses.replace(self.ctx.motion.ik, seeds=1, extra_seeds=0, q7_samples=0)
+        params = dataclasses.replace(
+            self.ctx.motion.ik,
+            seeds=1,
+            extra_seeds=0,
+            q7_samples=0,
+            joint_limit_margin=APPROACH_LIMIT_MARGIN_RAD,
+        )
         try:
             q_end = solve_ik(self.ctx.model, end, q, params).q
         except IkError:

@@ -25,8 +25,17 @@ from control.pose import Pose
 from control.transforms import make_T, rot_z
 from sim.world import World
 
-#: the shapes there when a run starts, as before the world state existed
-STARTING = {"table", "board_housing", "battery_box", "key_in_holder", "plug_start", "wrist_camera"}
+#: the shapes there when a run starts: as before the world state existed, and the closed lid's
+#: tab (issue 15)
+STARTING = {
+    "table",
+    "board_housing",
+    "battery_box",
+    "lid_tab",
+    "key_in_holder",
+    "plug_start",
+    "wrist_camera",
+}
 #: what the tasks put there, off at the start
 SWITCHED_ON_BY_TREES = {
     "lid_open",
@@ -117,9 +126,21 @@ def test_obstacle_poses_and_attached_shapes_follow_the_active_set() -> None:
     env = load_environment()
     board = make_T(rot_z(0.3), [0.5, 0.0, 0.04])
     default = [s.name for s, _ in obstacle_poses(env, board)]
-    assert default == ["table", "board_housing", "battery_box", "key_in_holder", "plug_start"]
+    assert default == [
+        "table",
+        "board_housing",
+        "battery_box",
+        "lid_tab",
+        "key_in_holder",
+        "plug_start",
+    ]
     assert [s.name for s in attached_shapes(env)] == ["wrist_camera"]
-    now = env.default_active - {"plug_start"} | {"lid_open", "plug_target", "cell_in_hand"}
+    # the batteries tree: the open lid replaces its closed tab
+    now = env.default_active - {"plug_start", "lid_tab"} | {
+        "lid_open",
+        "plug_target",
+        "cell_in_hand",
+    }
     poses = {s.name: T for s, T in obstacle_poses(env, board, now)}
     assert list(poses) == [
         "table",

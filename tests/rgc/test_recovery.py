@@ -12,7 +12,9 @@ from sim.faults import draw_faults, load_fault_profile
 
 #: the first press aims 30 mm beside the blue button's cap: the pads reach the top face, not
 #: the cap, and PressButton fails ("no contact within 7 mm": the cap would have stopped them
-#: sooner); the fallback relocalizes and runs the shipped press once more
+#: sooner); the fallback relocalizes and runs the shipped press once more. The approach is
+#: the shipped press's: on seed 3 the board stands 29 cm from the base, and the nominal way
+#: took the elbow to its limit 12 mm above the line's end
 TREE = """
 include: [rgc:tasks/localize.yaml, rgc:tasks/buttons.yaml]
 main: t
@@ -30,7 +32,9 @@ trees:
                     children:
                       - GripperMove: {name: close, params: {width: 0.0}}
                       - MoveToTaskPose: {name: over cap, params: {task: button_blue,
-                                         height: 0.05, shift: [0.03, 0.0, 0.0]}}
+                                         height: 0.05, shift: [0.03, 0.0, 0.0],
+                                         approach: 0.048, symmetric: true,
+                                         symmetric_policy: fallback}}
                       - MoveLinear: {name: down, params: {axis: z, frame: board,
                                      distance: -0.05, hold_integral: false}}
                       - PressButton: {name: press, params: {max_travel: 0.007}}

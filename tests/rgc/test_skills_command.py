@@ -24,7 +24,7 @@ from skills.retry_adapt import RetryAdaptPoseParams
 from trees.kinds import kind_names
 
 README = Path(__file__).resolve().parents[2] / "README.md"
-UNITS = {"", "m", "s", "N", "Nm", "rad", "deg", "m/s", "m, deg"}
+UNITS = {"", "m", "s", "N", "Nm", "rad", "deg", "m/s", "m/s^2", "m, deg"}
 
 
 def _params_classes() -> dict[str, type]:
