@@ -13,13 +13,14 @@ from control.trajectory import plan_trajectory
 from control.transforms import rotation_angle
 from skills.base import Skill
 
-#: the hand this close to the goal pose, m and rad, with the arm still: arrived. Measured on
-#: seed 9303's 57 joint motions (`real` profile): at the trajectory's end the hand is 0.3-1.2 mm
-#: and 0.1-0.4 deg off, nearly all of it joint 7's 4-5 mrad lag behind its set point (friction
-#: at its 50 Nm/rad), which the hold's integral takes out at about 0.17 s per e-fold; the hand
-#: is within these at 0.2-0.3 s after the end, where the old rule (every joint within 2e-4
-#: rad: 0.01 deg of the hand's roll) waited 0.55 s. A following line or insertion starts from
-#: where the hand is, so 0.2 mm is what it inherits, a tenth of the board's belief.
+#: the hand this close to its pose at the trajectory's final set point, m and rad, with the
+#: arm still: arrived. Measured on seed 9303's 57 joint motions (`real` profile): at the
+#: trajectory's end the hand is 0.3-1.2 mm and 0.1-0.4 deg off, nearly all of it joint 7's 4-5
+#: mrad lag behind its set point (friction at its 50 Nm/rad), which the hold's integral takes
+#: out at about 0.17 s per e-fold; the hand is within these at 0.2-0.3 s after the end, where
+#: the old rule (every joint within 2e-4 rad: 0.01 deg of the hand's roll) waited 0.55 s. A
+#: following line or insertion starts from where the hand is, so 0.2 mm is what it inherits,
+#: under the board belief's 0.35-0.6 mm.
 SETTLED_POSITION_M = 2e-4
 SETTLED_ROTATION_RAD = float(np.radians(0.1))
 #: the hand must end this close to the goal pose, m and rad
