@@ -32,7 +32,7 @@ Vec = NDArray[np.float64]
 
 #: cycles between the damping's updates from the arm's inertia where it is: D from a motion's
 #: start damped its end 2.6 times past what the 1 kHz loop can (seed 9411: from q2 = 1.72 to
-#: 0.15, joints 1 and 3 at 7-10 rad/s); an update costs about 0.25 ms
+#: 0.15, joints 1 and 3 at 7-10 rad/s); an update costs about 80 us (20 the mass matrix)
 DAMPING_PERIOD = 20
 
 

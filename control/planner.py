@@ -324,24 +324,22 @@ class Planner:
         q = np.fromiter((state[i] for i in range(N_ARM)), dtype=float, count=N_ARM)
         return not self.checker.in_collision(q, self.width)
 
-    def _check_endpoint(self, name: str, q: Vec, seed: int | None = None) -> Vec:
-        """Refuse an end outside the joint limits or in collision; an end within the planning
-        margin of a limit is moved onto the margin (a few mrad). With a ``seed`` (the start),
-        an end in collision is left for a free configuration nearby (``_escape``)."""
+    def _check_endpoint(self, name: str, q: Vec) -> tuple[Vec, PlanningError | None]:
+        """Refuse an end outside the joint limits; an end within the planning margin of a
+        limit is moved onto the margin (a few mrad). Returns it, and the error to raise (or
+        to escape from, at the start) where it is in collision."""
         model = self.checker.model
         # a measured configuration may sit a hair past a limit (the limits are soft
         # constraints in simulation, and encoders have noise): up to 20 mrad is clipped
         if np.any(q < model.q_lower - 0.02) or np.any(q > model.q_upper + 0.02):
             raise PlanningError(f"the {name} configuration is outside the joint limits")
         pair = self.checker.colliding_pair(q, self.width)
+        hit = None
         if pair is not None:
-            why = PlanningError(
+            hit = PlanningError(
                 f"the {name} configuration is in collision: {pair[0]} with {pair[1]}"
             )
-            if seed is None:
-                raise why
-            return self._escape(q, seed, why)
-        return np.clip(q, self.lo, self.hi)
+        return np.clip(q, self.lo, self.hi), hit
 
     def _escape(self, q_start: Vec, seed: int, why: PlanningError) -> Vec:
         """A collision-free configuration near a start that the checker finds in collision
@@ -374,9 +372,11 @@ class Planner:
         self.width = width
         q_start = np.asarray(q_start, dtype=float)
         q_goal = np.asarray(q_goal, dtype=float)
-        q_start_in = self._check_endpoint("start", q_start, seed)
-        q_goal_in = self._check_endpoint("goal", q_goal)
-        escaped = self.checker.in_collision(q_start, self.width)
+        q_start_in, start_hit = self._check_endpoint("start", q_start)
+        q_free = q_start_in if start_hit is None else self._escape(q_start_in, seed, start_hit)
+        q_goal_in, goal_hit = self._check_endpoint("goal", q_goal)
+        if goal_hit is not None:
+            raise goal_hit
         checks0 = self.checker.checks
         t0 = time.perf_counter()
         ou.RNG.setSeed(int(seed) + 1)  # 0 is not a valid OMPL seed
@@ -396,7 +396,7 @@ class Planner:
         ss.setPlanner(planner)
         start, goal = space.allocState(), space.allocState()
         for i in range(N_ARM):
-            start[i] = float(q_start_in[i])
+            start[i] = float(q_free[i])
             goal[i] = float(q_goal_in[i])
         ss.setStartAndGoalStates(start, goal)
         solved = ss.solve(self.params.timeout)
@@ -407,9 +407,9 @@ class Planner:
         ss.simplifySolution()
         path = ss.getSolutionPath()
         waypoints = np.array([[s[i] for i in range(N_ARM)] for s in path.getStates()])
-        waypoints[0], waypoints[-1] = q_start_in, q_goal_in
-        if escaped:  # from where the arm stands, straight to the free start
-            waypoints = np.vstack([np.clip(q_start, self.lo, self.hi), waypoints])
+        waypoints[0], waypoints[-1] = q_free, q_goal_in
+        if start_hit is not None:  # from where the arm stands, straight to the free start
+            waypoints = np.vstack([q_start_in, waypoints])
         return PlannedPath(
             waypoints=waypoints,
             planning_time=time.perf_counter() - t0,
