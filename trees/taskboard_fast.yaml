@@ -9,8 +9,9 @@
 #   buttons' approaches stay: 4 cm above the key is inside the planner's keep-out box around
 #   its holder, and 3 cm above a button a line was blocked 6 mm short), and backs off 4 cm after
 #   a task instead of 5-6 cm (the pads are 22 mm tall; the key's bow stands 24 mm).
-# The insertions (Algorithm 1), the lid and the localization are taskboard.yaml's own. The
-# default tree stays taskboard.yaml: `rgc bench rgc:taskboard_fast.yaml` compares the two.
+# The tasks are taskboard.yaml's subtrees, given these picks and retreats; the insertions
+# (Algorithm 1), the lid and the localization are theirs unchanged. The default tree stays
+# taskboard.yaml: `rgc bench rgc:taskboard_fast.yaml` compares the two.
 include: [tasks/localize.yaml, tasks/buttons.yaml, tasks/key.yaml, tasks/plug.yaml,
           tasks/batteries.yaml]
 main: taskboard_fast
@@ -22,9 +23,12 @@ trees:
         children:
           - subtree: {tree: localize}
           - subtree: {tree: fast_press_button, name: start, params: {button: button_blue}}
-          - subtree: {tree: fast_key}
-          - subtree: {tree: fast_plug}
-          - subtree: {tree: fast_batteries}
+          - subtree: {tree: key, name: fast_key, params: {pick: fast_pick_key, retreat: 0.04}}
+          - subtree: {tree: plug, name: fast_plug, params: {pick: fast_pick_plug, retreat: 0.04}}
+          - subtree:
+              tree: batteries
+              name: fast_batteries
+              params: {pick: fast_pick_cell, retreat: 0.04}
           - subtree: {tree: fast_press_button, name: stop, params: {button: button_red}}
           - MoveHome: {name: home}
   fast_press_button:
@@ -46,37 +50,8 @@ trees:
           - PressButton: {params: {hold_s: 0.3, reached: 0.8}}
           - MoveLinear: {name: retreat, params: {axis: z, frame: board, distance: 0.04,
                                                  speed: 0.25, acceleration: 2.0, settle: false}}
-  fast_key:
-    root:
-      sequence:
-        name: key
-        children:
-          - selector:
-              name: pick key
-              children:
-                - subtree: {tree: fast_pick_key, name: pick}
-                - sequence:
-                    name: pick again
-                    children:
-                      - subtree: {tree: relocalize}
-                      - subtree: {tree: fast_pick_key, name: pick}
-          - UpdateWorld: {name: key taken, params: {remove: [key_in_holder]}}
-          - selector:
-              name: insert key
-              children:
-                - subtree: {tree: insert_key, name: insert, params: {lock: keyhole}}
-                - sequence:
-                    name: insert again
-                    children:
-                      - subtree: {tree: back_off}
-                      - subtree: {tree: insert_key, name: insert, params: {lock: keyhole}}
-          - ObserveFeature: {name: keyhole seen, params: {task: keyhole, axes: [y], sigma: 0.0004}}
-          - Turn: {name: turn key, params: {angle_deg: -90.0}}
-          - GripperMove: {name: release key, params: {width: 0.03, speed: 0.1}}
-          - UpdateWorld: {name: key in lock, params: {add: [key_in_lock]}}
-          - MoveLinear: {name: retreat, params: {axis: z, frame: board, distance: 0.04,
-                                                 speed: 0.25, acceleration: 2.0, settle: false}}
   fast_pick_key:
+    params: {key: key}
     root:
       sequence:
         name: pick key
@@ -87,43 +62,15 @@ trees:
                 - GripperMove: {name: open, params: {width: 0.03, speed: 0.1}}
                 - MoveToTaskPose:
                     name: over key
-                    params: {task: key, height: 0.06, symmetric: true, wrist_room_deg: -100.0,
+                    params: {task: "${key}", height: 0.06, symmetric: true, wrist_room_deg: -100.0,
                              nearest: home}
           - MoveLinear: {name: down to key, params: {axis: z, frame: board, distance: -0.06,
                                                      speed: 0.12, acceleration: 1.0}}
           - Grasp: {name: grasp key, params: {width: 0.003, force: 60.0, eps: 0.0025}}
           - MoveLinear: {name: lift key, params: {axis: z, frame: board, distance: 0.06,
                                                   speed: 0.2, acceleration: 1.5}}
-  fast_plug:
-    root:
-      sequence:
-        name: plug
-        children:
-          - selector:
-              name: pick plug
-              children:
-                - subtree: {tree: fast_pick_plug, name: pick}
-                - sequence:
-                    name: pick again
-                    children:
-                      - subtree: {tree: relocalize}
-                      - subtree: {tree: fast_pick_plug, name: pick}
-          - UpdateWorld: {name: plug taken, params: {remove: [plug_start]}}
-          - selector:
-              name: insert plug
-              children:
-                - subtree: {tree: insert_plug, name: insert, params: {to: plug_target}}
-                - sequence:
-                    name: insert again
-                    children:
-                      - subtree: {tree: back_off}
-                      - subtree: {tree: insert_plug, name: insert, params: {to: plug_target}}
-          - ObserveFeature: {name: port seen, params: {task: plug_target, axes: [y], sigma: 0.0005}}
-          - GripperMove: {name: release plug, params: {width: 0.03, speed: 0.1}}
-          - UpdateWorld: {name: plug seated, params: {add: [plug_target]}}
-          - MoveLinear: {name: retreat, params: {axis: z, frame: board, distance: 0.04,
-                                                 speed: 0.25, acceleration: 2.0, settle: false}}
   fast_pick_plug:
+    params: {from: plug_start}
     root:
       sequence:
         name: pick plug
@@ -134,42 +81,13 @@ trees:
                 - GripperMove: {name: open, params: {width: 0.03, speed: 0.1}}
                 - MoveToTaskPose:
                     name: over plug
-                    params: {task: plug_start, height: 0.04, symmetric: true, nearest: home}
+                    params: {task: "${from}", height: 0.04, symmetric: true, nearest: home}
           - MoveLinear: {name: down to plug, params: {axis: z, frame: board, distance: -0.04,
                                                       speed: 0.12, acceleration: 1.0}}
           - Grasp: {name: grasp plug, params: {width: 0.012, force: 60.0, eps: 0.002}}
           - PullOut: {name: pull plug, params: {distance: 0.02}}
           - MoveLinear: {name: lift plug, params: {axis: z, frame: board, distance: 0.04,
                                                    speed: 0.2, acceleration: 1.5}}
-  fast_cell:
-    params: {cell: battery_1, hole: storage_1, turns: []}
-    root:
-      sequence:
-        name: ${cell} to ${hole}
-        children:
-          - selector:
-              name: pick ${cell}
-              children:
-                - subtree: {tree: fast_pick_cell, name: pick, params: {cell: "${cell}", turns: "${turns}"}}
-                - sequence:
-                    name: pick again
-                    children:
-                      - subtree: {tree: relocalize}
-                      - subtree: {tree: fast_pick_cell, name: pick, params: {cell: "${cell}", turns: "${turns}"}}
-          - selector:
-              name: insert ${cell}
-              children:
-                - subtree: {tree: insert_cell, name: insert, params: {hole: "${hole}"}}
-                - sequence:
-                    name: insert again
-                    children:
-                      - subtree: {tree: back_off}
-                      - subtree: {tree: insert_cell, name: insert, params: {hole: "${hole}"}}
-          - ObserveFeature: {name: hole seen, params: {task: "${hole}", axes: [y], sigma: 0.0005}}
-          - GripperMove: {name: release, params: {width: 0.03, speed: 0.1}}
-          - UpdateWorld: {name: cell stored, params: {add: ["cell_in_${hole}"]}}
-          - MoveLinear: {name: retreat, params: {axis: z, frame: board, distance: 0.04,
-                                                 speed: 0.25, acceleration: 2.0, settle: false}}
   fast_pick_cell:
     params: {cell: battery_1, turns: []}
     root:
@@ -190,14 +108,3 @@ trees:
           - PullOut: {name: pull cell, params: {distance: 0.03, force: 10.0}}
           - MoveLinear: {name: lift cell, params: {axis: z, frame: board, distance: 0.03,
                                                    speed: 0.2, acceleration: 1.5}}
-  fast_batteries:
-    root:
-      sequence:
-        name: batteries
-        children:
-          - subtree: {tree: open_lid}
-          - subtree: {tree: fast_cell, name: cell 1, params: {cell: battery_1, hole: storage_1}}
-          - subtree:
-              tree: fast_cell
-              name: cell 2
-              params: {cell: battery_2, hole: storage_2, turns: [-40.0, 40.0]}

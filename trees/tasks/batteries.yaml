@@ -39,8 +39,10 @@ trees:
   cell:
     # the grip on a cell is symmetric; the nominal way keeps the hand's camera off the open
     # lid behind the cells, the half-turned one is taken only when the nominal is out of reach
-    # turns: further ways to turn the grip (deg about the tool), tried after the nominal one
-    params: {cell: battery_1, hole: storage_1, turns: []}
+    # turns: further ways to turn the grip (deg about the tool), tried after the nominal one;
+    # pick: the tree that picks it (taskboard_fast.yaml's opens the fingers on the way);
+    # retreat: how far the hand backs off once it has let go, m
+    params: {cell: battery_1, hole: storage_1, turns: [], pick: pick_cell, retreat: 0.06}
     root:
       sequence:
         name: ${cell} to ${hole}
@@ -49,12 +51,12 @@ trees:
           - selector:
               name: pick ${cell}
               children:
-                - subtree: {tree: pick_cell, name: pick, params: {cell: "${cell}", turns: "${turns}"}}
+                - subtree: {tree: "${pick}", name: pick, params: {cell: "${cell}", turns: "${turns}"}}
                 - sequence:
                     name: pick again
                     children:
                       - subtree: {tree: relocalize}
-                      - subtree: {tree: pick_cell, name: pick, params: {cell: "${cell}", turns: "${turns}"}}
+                      - subtree: {tree: "${pick}", name: pick, params: {cell: "${cell}", turns: "${turns}"}}
           - selector:
               name: insert ${cell}
               children:
@@ -68,7 +70,7 @@ trees:
           - ObserveFeature: {name: hole seen, params: {task: "${hole}", axes: [y], sigma: 0.0005}}
           - GripperMove: {name: release, params: {width: 0.03, speed: 0.1}}
           - UpdateWorld: {name: cell stored, params: {add: ["cell_in_${hole}"]}}
-          - MoveLinear: {name: retreat, params: {axis: z, frame: board, distance: 0.06,
+          - MoveLinear: {name: retreat, params: {axis: z, frame: board, distance: "${retreat}",
                                                  speed: 0.25, acceleration: 2.0, settle: false}}
   pick_cell:
     params: {cell: battery_1, turns: []}
@@ -116,17 +118,23 @@ trees:
                            drop: 0.0015, search_radius_max: 0.005, rest_from: 0.002,
                            timeout_s: 14.0}
   batteries:
+    # pick, retreat: as the cell's
+    params: {pick: pick_cell, retreat: 0.06}
     root:
       sequence:
         name: batteries
         children:
           - subtree: {tree: open_lid}
-          - subtree: {tree: cell, name: cell 1, params: {cell: battery_1, hole: storage_1}}
+          - subtree:
+              tree: cell
+              name: cell 1
+              params: {cell: battery_1, hole: storage_1, pick: "${pick}", retreat: "${retreat}"}
           - subtree:
               tree: cell
               name: cell 2
               # a diagonal grip before the half turn, whose camera would meet the open lid
-              params: {cell: battery_2, hole: storage_2, turns: [-40.0, 40.0]}
+              params: {cell: battery_2, hole: storage_2, turns: [-40.0, 40.0], pick: "${pick}",
+                       retreat: "${retreat}"}
   batteries_alone:
     root:
       sequence:

@@ -3,12 +3,14 @@
 # Runnable alone: `rgc run trees/tasks/key.yaml` locates the board and starts the trial
 # (blue button) first, so the judge latches the key switch.
 # Parameters: key, lock: the task poses of the key in its holder and of the keyhole;
-# angle_deg: the turn about the hand's z once inserted (+90 deg about the board normal).
+# angle_deg: the turn about the hand's z once inserted (+90 deg about the board normal);
+# pick: the tree that picks it (taskboard_fast.yaml's opens the fingers on the way); retreat:
+# how far the hand backs off once it has let go, m.
 include: [buttons.yaml, localize.yaml]
 main: key_alone
 trees:
   key:
-    params: {key: key, lock: keyhole, angle_deg: -90.0}
+    params: {key: key, lock: keyhole, angle_deg: -90.0, pick: pick_key, retreat: 0.06}
     root:
       sequence:
         name: key
@@ -17,12 +19,12 @@ trees:
           - selector:
               name: pick key
               children:
-                - subtree: {tree: pick_key, name: pick, params: {key: "${key}"}}
+                - subtree: {tree: "${pick}", name: pick, params: {key: "${key}"}}
                 - sequence:
                     name: pick again
                     children:
                       - subtree: {tree: relocalize}
-                      - subtree: {tree: pick_key, name: pick, params: {key: "${key}"}}
+                      - subtree: {tree: "${pick}", name: pick, params: {key: "${key}"}}
           - UpdateWorld: {name: key taken, params: {remove: [key_in_holder]}}
           - selector:
               name: insert key
@@ -40,7 +42,7 @@ trees:
           - Turn: {name: turn key, params: {angle_deg: "${angle_deg}"}}
           - GripperMove: {name: release key, params: {width: 0.03, speed: 0.1}}
           - UpdateWorld: {name: key in lock, params: {add: [key_in_lock]}}
-          - MoveLinear: {name: retreat, params: {axis: z, frame: board, distance: 0.06,
+          - MoveLinear: {name: retreat, params: {axis: z, frame: board, distance: "${retreat}",
                                                  speed: 0.25, acceleration: 2.0, settle: false}}
   pick_key:
     params: {key: key}
@@ -80,7 +82,8 @@ trees:
               # cylinder 2.5-9.0 mm below the start (a rest at 0.1 mm is the key in the air).
               # In, the key is at 23.1-23.6 mm within 0.5 s and creeps on to about 23.8 mm
               # under the wiggle (seed 9306, real): 23.0 mm is in (the turn goes on pressing
-              # it home); at 23.8 mm, 2 of the 4 watched (seeds 9300, 9306) timed out 0.1-0.5 mm short
+              # it home); at 23.8 mm, 2 of the 4 watched (seeds 9300, 9306) timed out 0.1-0.5
+              # mm short
               - Insert:
                   name: insert
                   params: {pcac: insert_key, z_lim: 0.023, t_lim: 6.0, search: spiral,

@@ -2,12 +2,14 @@
 # port with Algorithm 1 (RetryAdaptPose around a PCAC insertion with wiggle), let go.
 # Runnable alone: `rgc run trees/tasks/plug.yaml` locates the board and starts the trial.
 # Parameters: from, to: the task poses (configs/task_poses.yaml) of the port the plug is taken
-# from and of the port it goes to; {from: plug_target, to: plug_start} moves it back.
+# from and of the port it goes to; {from: plug_target, to: plug_start} moves it back; pick:
+# the tree that picks it (taskboard_fast.yaml's opens the fingers on the way); retreat: how
+# far the hand backs off once it has let go, m.
 include: [buttons.yaml, localize.yaml]
 main: plug_alone
 trees:
   plug:
-    params: {from: plug_start, to: plug_target}
+    params: {from: plug_start, to: plug_target, pick: pick_plug, retreat: 0.06}
     root:
       sequence:
         name: plug
@@ -16,12 +18,12 @@ trees:
           - selector:
               name: pick plug
               children:
-                - subtree: {tree: pick_plug, name: pick, params: {from: "${from}"}}
+                - subtree: {tree: "${pick}", name: pick, params: {from: "${from}"}}
                 - sequence:
                     name: pick again
                     children:
                       - subtree: {tree: relocalize}
-                      - subtree: {tree: pick_plug, name: pick, params: {from: "${from}"}}
+                      - subtree: {tree: "${pick}", name: pick, params: {from: "${from}"}}
           - UpdateWorld: {name: plug taken, params: {remove: ["${from}"]}}
           - selector:
               name: insert plug
@@ -37,7 +39,7 @@ trees:
           - ObserveFeature: {name: port seen, params: {task: "${to}", axes: [y], sigma: 0.0005}}
           - GripperMove: {name: release plug, params: {width: 0.03, speed: 0.1}}
           - UpdateWorld: {name: plug seated, params: {add: ["${to}"]}}
-          - MoveLinear: {name: retreat, params: {axis: z, frame: board, distance: 0.06,
+          - MoveLinear: {name: retreat, params: {axis: z, frame: board, distance: "${retreat}",
                                                  speed: 0.25, acceleration: 2.0, settle: false}}
   pick_plug:
     params: {from: plug_start}
