@@ -16,7 +16,6 @@ the percentile tells them from a motion's.
 
 from __future__ import annotations
 
-import json
 from typing import Any
 
 import sim
@@ -95,12 +94,7 @@ def measure(seed: int, tree: str, faults: str) -> dict[str, Any]:
     return out
 
 
-def main() -> None:
-    args = whole_run.arguments(__doc__)
-    r = measure(args.seed, args.tree, args.faults)
-    if args.json:
-        print(json.dumps(r))
-        return
+def show(r: dict[str, Any]) -> None:
     print(
         f"{r['tree']}, seed {r['seed']}, faults {r['faults']}: {r['status']}, "
         f"{r['cycles']} controlled cycles"
@@ -116,4 +110,4 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    whole_run.main(__doc__, measure, show)

@@ -22,7 +22,6 @@ object with ``--json``.
 from __future__ import annotations
 
 import functools
-import json
 import statistics
 import time
 from collections import defaultdict
@@ -159,12 +158,7 @@ def measure(seed: int, tree: str, faults: str) -> dict[str, Any]:
     }
 
 
-def main() -> None:
-    args = whole_run.arguments(__doc__)
-    r = measure(args.seed, args.tree, args.faults)
-    if args.json:
-        print(json.dumps(r))
-        return
+def show(r: dict[str, Any]) -> None:
     print(
         f"{r['tree']} seed {r['seed']} ({r['faults']}): {r['status']}, {r['sim_s']:.1f} s "
         f"simulated in {r['wall_s']:.1f} s of wall time = {r['sim_per_wall']:.1f}x real time"
@@ -189,4 +183,4 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    whole_run.main(__doc__, measure, show)

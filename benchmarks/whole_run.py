@@ -8,6 +8,9 @@ from __future__ import annotations
 
 import argparse
 import io
+import json
+from collections.abc import Callable
+from typing import Any
 
 from rgc.report import RunReport
 from rgc.runner import RunOptions, run_tree
@@ -35,3 +38,18 @@ def run(seed: int, tree: str, faults: str) -> RunReport:
         profile=faults,
     )
     return run_tree(resolve_tree(tree), options)
+
+
+def main(
+    doc: str,
+    measure: Callable[[int, str, str], dict[str, Any]],
+    show: Callable[[dict[str, Any]], None],
+) -> None:
+    """A whole-run benchmark's command line: measure the run, print its JSON (``--json``) or
+    ``show`` it."""
+    args = arguments(doc)
+    r = measure(args.seed, args.tree, args.faults)
+    if args.json:
+        print(json.dumps(r))
+    else:
+        show(r)
