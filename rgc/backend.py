@@ -57,14 +57,25 @@ class Cell(Protocol):
 class SimCell:
     """The simulated cell of ``seed``, with the perturbations of ``faults`` (None: the ideal cell).
 
-    The localizer is the Board Detector of configs/detector.yaml with the hand-eye mount of
-    configs/hand_eye.yaml (as a fault profile's calibration error has it).
+    The board is where ``placement`` puts it (``sim.placement``: ``random``, the World's draw
+    from the placement region; ``taught`` or ``replaced``, the app baseline's taught pose,
+    exactly or as a person puts it back). The localizer is the Board Detector of
+    configs/detector.yaml with the hand-eye mount of configs/hand_eye.yaml (as a fault
+    profile's calibration error has it).
     """
 
-    def __init__(self, seed: int, faults: Faults | None = None) -> None:
-        from sim.world import World  # the simulator only here: nothing else in rgc needs it
+    def __init__(self, seed: int, faults: Faults | None = None, placement: str = "random") -> None:
+        # the simulator only here: nothing else in rgc needs it
+        from sim.placement import placed_config
+        from sim.scene import load_world_config
+        from sim.world import World
 
-        self.world: World = World(seed=seed) if faults is None else faults.make_world(seed)
+        config = (
+            None if placement == "random" else placed_config(placement, seed, load_world_config())
+        )
+        self.world: World = (
+            World(seed=seed, config=config) if faults is None else faults.make_world(seed, config)
+        )
         self.robot = self.world.robot
         self.gripper = self.world.gripper
         self.camera = self.world.camera

@@ -90,6 +90,17 @@ def _sim(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _add_placement_arg(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--placement",
+        choices=["random", "taught", "replaced"],
+        default="random",
+        help="where the simulated board is put: random (default: drawn per seed from the "
+        "placement region), taught (the app baseline's taught pose, configs/app_baseline.yaml), "
+        "replaced (that pose plus a person's error, drawn per seed)",
+    )
+
+
 def _add_tree_arg(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "tree",
@@ -125,6 +136,7 @@ def build_parser() -> argparse.ArgumentParser:
         help="fault profile of configs/faults.yaml, drawn for the seed (default: real; ideal: "
         "the unperturbed cell)",
     )
+    _add_placement_arg(p)
     p.add_argument("--report", metavar="FILE.json", help="write the run report as JSON")
     rec = p.add_mutually_exclusive_group()
     rec.add_argument("--rrd", metavar="FILE.rrd", help="save a rerun recording")
@@ -160,6 +172,7 @@ def build_parser() -> argparse.ArgumentParser:
         default="real",
         help="fault profile of configs/faults.yaml (default: real; ideal: the unperturbed cell)",
     )
+    _add_placement_arg(p)
     p.add_argument(
         "--rrd-failures", action="store_true", help="rerun recordings of failed runs (DIR/failures)"
     )

@@ -52,7 +52,10 @@ class RunOptions:
             (its camera unit and calibration, nothing drawn: ``rgc run`` draws ``real``).
         profile: the name of that fault profile, for the report.
         cell: makes the cell to run in (a real robot's: ``rgc.hardware_cell``); None: the
-            simulated cell of ``seed`` and ``faults``.
+            simulated cell of ``seed``, ``faults`` and ``placement``.
+        placement: where the simulated cell's board is put (``sim.placement``): ``random``
+            (drawn from the placement region), ``taught`` or ``replaced`` (the app baseline's
+            taught pose, configs/app_baseline.yaml, exactly or with a person's error).
     """
 
     seed: int = 0
@@ -63,6 +66,7 @@ class RunOptions:
     faults: Faults | None = None
     profile: str = "shipped"
     cell: Callable[[], Cell] | None = None
+    placement: str = "random"
 
 
 def run_tree(tree_path: str | Path, options: RunOptions) -> RunReport:
@@ -72,7 +76,10 @@ def run_tree(tree_path: str | Path, options: RunOptions) -> RunReport:
     tree_path = Path(tree_path)
     spec = parse_tree_file(tree_path)  # YAML or BehaviorTree.CPP XML: one front end
     py_trees.blackboard.Blackboard.clear()  # py_trees' blackboard is global: a fresh run
-    cell = options.cell() if options.cell is not None else SimCell(options.seed, options.faults)
+    if options.cell is not None:
+        cell = options.cell()
+    else:
+        cell = SimCell(options.seed, options.faults, options.placement)
     try:
         return _run(cell, tree_path, spec, options, wall0)
     finally:

@@ -11,6 +11,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
+from configs.app_baseline import AppBaseline, load_app_baseline
 from configs.errors import InputError
 from control.environment import EnvironmentConfig, load_environment
 from control.interfaces import Gripper, Robot
@@ -70,6 +71,7 @@ class SkillContext:
             overhead pose, configs/detector.yaml), or None.
         model: the Pinocchio robot model.
         motion, pcac, task_poses, environment, touch: the user's configs.
+        app: the app baseline's taught board pose (configs/app_baseline.yaml).
         hooks: where skills report events, captures, detections, controllers and outputs
             (the run's observers listen there).
         records: each skill node's record, by node name.
@@ -90,6 +92,7 @@ class SkillContext:
     task_poses: TaskPoses = field(default_factory=load_task_poses)
     environment: EnvironmentConfig = field(default_factory=load_environment)
     touch: TouchConfigs = field(default_factory=load_touch_config)
+    app: AppBaseline = field(default_factory=load_app_baseline)
     hooks: RunHooks = field(default_factory=RunHooks)
     records: dict[str, SkillRecord] = field(default_factory=dict)
     world: frozenset[str] = field(init=False)

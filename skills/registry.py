@@ -41,4 +41,4 @@ def get_skill(name: str) -> type[Skill]:
 
 def _load_library() -> None:
     # importing the library modules runs their @register decorators
-    from skills import contact, gripper, locate, motion, touch, world_model  # noqa: F401
+    from skills import contact, gripper, locate, motion, taught, touch, world_model  # noqa: F401

@@ -30,13 +30,15 @@ def run(args: argparse.Namespace) -> int:
         rrd_failures=args.rrd_failures,
         ray_address=args.ray,
         error_budget=args.error_budget,
+        placement=args.placement,
     )
     s = run_bench(settings)
     t2, t1 = s["table_ii"], s["table_i"]
     rates = ", ".join(f"{task} {_pct(t2[task]['rate_pct'])}" for task in TASKS)
     tt, trans, rot = t2["trial_time_s"], t1["trans_mm"], t1["rot_deg"]
+    where = "" if settings.placement == "random" else f", placement {settings.placement}"
     print(
-        f"{s['succeeded_runs']}/{s['runs']} runs succeeded ({s['profile']}): {rates}; trial "
+        f"{s['succeeded_runs']}/{s['runs']} runs succeeded ({s['profile']}{where}): {rates}; trial "
         + ("time -" if tt["mean"] is None else f"time {tt['mean']:.1f} s mean")
         + "; board error "
         + ("-" if trans["mean"] is None else f"{trans['mean']:.2f} mm, {rot['mean']:.3f} deg")

@@ -49,6 +49,8 @@ def run(args: argparse.Namespace) -> int:
     # on a terminal the live tree replaces the scrolling event lines
     quiet = args.quiet or live is not None
     if args.robot:
+        if args.placement != "random":
+            raise InputError("--placement places the simulated board: not with --robot")
         options = RunOptions(
             seed=args.seed,
             quiet=quiet,
@@ -61,7 +63,12 @@ def run(args: argparse.Namespace) -> int:
 
         faults = draw_faults(load_fault_profile(args.faults), args.seed)
         options = RunOptions(
-            seed=args.seed, quiet=quiet, listeners=listeners, faults=faults, profile=args.faults
+            seed=args.seed,
+            quiet=quiet,
+            listeners=listeners,
+            faults=faults,
+            profile=args.faults,
+            placement=args.placement,
         )
     report = run_tree(tree, options)
     if report_path is not None:

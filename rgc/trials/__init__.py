@@ -14,11 +14,13 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from configs.app_baseline import load_app_baseline
 from configs.errors import InputError
 from rgc.trials import markdown, plots
 from rgc.trials.pool import BenchJob, Progress, Report, default_workers, run_jobs
-from rgc.trials.summary import PAPER_TABLE_II, TASKS, summarize
+from rgc.trials.summary import PAPER_TABLE_II, TASKS, paper_row, summarize
 from sim.faults import load_fault_profile
+from sim.placement import check_placement, describe
 from trees.paths import TREES_DIR
 
 __all__ = ["BenchSettings", "run_bench"]
@@ -39,6 +41,9 @@ class BenchSettings:
         progress: show the progress line on stderr.
         error_budget: localise the board of this many of the seeds with each error source of
             the profile alone (``rgc.trials.budget``); 0: no error budget.
+        placement: where each run's board is put (``sim.placement``): ``random`` (drawn from
+            the placement region), ``taught`` or ``replaced`` (the app baseline's taught pose,
+            exactly or with a person's error drawn per seed).
     """
 
     tree: Path
@@ -52,6 +57,7 @@ class BenchSettings:
     ray_address: str | None = None
     progress: bool = True
     error_budget: int = 0
+    placement: str = "random"
 
 
 def _check(settings: BenchSettings) -> None:
@@ -69,6 +75,9 @@ def _check(settings: BenchSettings) -> None:
         raise InputError(f"{settings.out}: exists and is not a folder")
     if settings.rrd_failures and importlib.util.find_spec("rgc.recording") is None:
         raise InputError("--rrd-failures needs rgc.recording, which this install lacks")
+    check_placement(settings.placement)
+    if settings.placement != "random":
+        load_app_baseline()  # a bad configs/app_baseline.yaml: refused before any run
 
 
 def _tree_name(tree: Path) -> str:
@@ -89,7 +98,10 @@ def run_bench(settings: BenchSettings) -> dict[str, Any]:
     out = settings.out
     out.mkdir(exist_ok=True)
     seeds = range(settings.seed_base, settings.seed_base + settings.runs)
-    jobs = [BenchJob(str(settings.tree), seed, settings.profile, profile) for seed in seeds]
+    jobs = [
+        BenchJob(str(settings.tree), seed, settings.profile, profile, placement=settings.placement)
+        for seed in seeds
+    ]
     workers = min(settings.workers or default_workers(), settings.runs)
     if settings.ray_address is not None:
         backend = f"Ray workers at {settings.ray_address}"
@@ -105,6 +117,7 @@ def run_bench(settings: BenchSettings) -> dict[str, Any]:
         tree_name=_tree_name(settings.tree),
         profile=settings.profile,
         profile_description=profile.description,
+        placement=describe(settings.placement),
         timing={"wall_time_s": wall, "workers": workers, "backend": backend},
     )
     if settings.error_budget:
@@ -153,10 +166,19 @@ def write_figures(out: Path, summary: dict[str, Any]) -> dict[str, str]:
     """success.png, trial_time.png, pose_error.png in ``out``; returns role -> file name."""
     t2, t1 = summary["table_ii"], summary["table_i"]
     name = f"{summary['profile']}, {summary['runs']} runs"
+    placement = (summary.get("placement") or {}).get("name", "random")
+    if placement != "random":
+        name = f"{summary['profile']}, placement {placement}, {summary['runs']} runs"
     rates = [t2[task]["rate_pct"] or 0.0 for task in TASKS]
-    paper = list(PAPER_TABLE_II["Framework"][: len(TASKS)])
+    row = paper_row(summary.get("tree_name", "")) or "Framework"
+    paper = list(PAPER_TABLE_II[row][: len(TASKS)])
     plots.success_bars(
-        out / "success.png", list(TASKS), rates, paper, f"Success rate per task ({name})"
+        out / "success.png",
+        list(TASKS),
+        rates,
+        paper,
+        f"Success rate per task ({name})",
+        paper_label=row.lower(),
     )
     times = [t["trial_time_s"] for t in t2["trial_time_s"]["trials"]]
     plots.histogram(out / "trial_time.png", times, f"Trial time ({name})", "trial time [s]")

@@ -5,7 +5,7 @@ from __future__ import annotations
 from typing import Any
 
 from rgc import skill_time
-from rgc.trials.summary import PAPER_TABLE_I, PAPER_TABLE_II, TASKS
+from rgc.trials.summary import PAPER_TABLE_I, PAPER_TABLE_II, TASKS, paper_row
 
 DASH = "–"
 
@@ -38,11 +38,13 @@ def render(s: dict[str, Any], figures: dict[str, str]) -> str:
     """The Markdown of summary ``s``; ``figures`` maps a figure's role to its file name."""
     n, t2, t1 = s["runs"], s["table_ii"], s["table_i"]
     timing = s["timing"]
+    placement = s.get("placement") or {"name": "random", "description": ""}
     lines = [
         f"# rgc bench: `{s['tree_name']}`, fault profile `{s['profile']}`, {n} runs",
         "",
         f"- Tree: `{s['tree']}`",
         f"- Fault profile `{s['profile']}`: {s['profile_description'] or DASH}",
+        f"- Board placement `{placement['name']}`: {_placement(placement)}",
         f"- Seeds: {_seeds(s['seeds'])}",
         f"- Runs: {s['succeeded_runs']}/{n} succeeded (tree status), "
         f"{s['complete_trials']}/{n} complete trials (judge stopped on the red button)",
@@ -65,12 +67,23 @@ def render(s: dict[str, Any], figures: dict[str, str]) -> str:
         if tt["mean"] is None
         else f"{tt['mean']:.1f} mean, {tt['median']:.1f} median ({tt['n']} trials)"
     )
+    row = paper_row(s["tree_name"])
     lines.append(
-        f"| **this bench** ({s['profile']}, {n} runs) | " + " | ".join(rates) + f" | {time_cell} |"
+        f"| **this bench{': ' + row if row else ''}** (`{s['tree_name']}`, placement "
+        f"{placement['name']}, {s['profile']}, {n} runs) | "
+        + " | ".join(rates)
+        + f" | {time_cell} |"
     )
-    for who, row in PAPER_TABLE_II.items():
-        lines.append(f"| paper: {who} (10 runs) | " + " | ".join(f"{v:g}" for v in row) + " |")
+    for who, paper in PAPER_TABLE_II.items():
+        lines.append(f"| paper: {who} (10 runs) | " + " | ".join(f"{v:g}" for v in paper) + " |")
     lines += [
+        "",
+        "The measured row is the tree above (the paper's row it measures, where it is one: "
+        "`app.yaml` the App, an app taught at one board pose; `taskboard*.yaml` the "
+        "Framework) with the board placed as the bench's placement says: `random` anywhere in "
+        "the placement region (the paper's framework runs moved the board at random), "
+        "`taught` exactly where the app was taught, `replaced` there as a person puts it back "
+        "(the paper's app runs kept the board at its pose).",
         "",
         "Counted as the paper does: successful task executions over attempts, every run an "
         "attempt of every task (also when the tree stopped before it). The judge is the board's "
@@ -131,6 +144,14 @@ def render(s: dict[str, Any], figures: dict[str, str]) -> str:
     lines += ["", "## Seeds", "", f"All: {_seeds(s['seeds'])}.",
               f"Failed: {_seeds(s['failed_seeds'])}.", ""]  # fmt: skip
     return "\n".join(lines)
+
+
+def _placement(p: dict[str, Any]) -> str:
+    text = p.get("description") or DASH
+    if "taught" in p:
+        t = p["taught"]
+        text += f" (taught at {t['xyz']} m, yaw {t['yaw_deg']:g} deg: configs/app_baseline.yaml)"
+    return text
 
 
 def _budget(rows: list[dict[str, Any]] | None) -> list[str]:

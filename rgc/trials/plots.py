@@ -107,8 +107,10 @@ def success_bars(
     rates_pct: Sequence[float],
     paper_pct: Sequence[float],
     title: str,
+    paper_label: str = "framework",
 ) -> Path:
-    """Bars of this bench's success rate per task, the paper's framework beside each."""
+    """Bars of this bench's success rate per task, the paper's row ``paper_label`` beside
+    each."""
     n = len(tasks)
     ax = _Axes((0.0, float(n)), (0.0, 100.0), title, "", "success [%]", x_ticks=False)
     for i, (task, ours, paper) in enumerate(zip(tasks, rates_pct, paper_pct, strict=True)):
@@ -119,7 +121,7 @@ def success_bars(
             label = f"{value:.1f}".removesuffix(".0")
             _text(ax.img, label, ((a[0] + b[0]) // 2, b[1] - 10), 0.4, center=True)
         _text(ax.img, task, (ax.px(i + 0.5, 0.0)[0], H - BOTTOM + 16), center=True)
-    _legend(ax.img, [("this bench", BLUE), ("paper (framework)", ORANGE)])
+    _legend(ax.img, [("this bench", BLUE), (f"paper ({paper_label})", ORANGE)])
     return ax.save(path)
 
 

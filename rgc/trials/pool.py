@@ -41,6 +41,7 @@ class BenchJob:
 
     Attributes:
         rrd: save a rerun recording of the run here (``None``: no recording).
+        placement: where the board is put (``sim.placement``; ``random``: drawn).
     """
 
     tree: str
@@ -48,6 +49,7 @@ class BenchJob:
     profile_name: str
     profile: FaultProfile
     rrd: str | None = None
+    placement: str = "random"
 
 
 def crash_report(tree: str, seed: int, reason: str, wall: float, detail: str = "") -> Report:
@@ -84,6 +86,7 @@ def run_job(job: BenchJob) -> Report:
             faults=faults,
             profile=job.profile_name,
             listeners=listeners,
+            placement=job.placement,
         )
         report = run_tree(job.tree, options)
     except Exception as exc:  # World construction, a config, the recorder: record, go on

@@ -33,6 +33,20 @@ PAPER_TABLE_II: dict[str, tuple[float, float, float, float, float]] = {
     "Framework": (100, 90, 100, 85, 153),
     "App": (100, 100, 100, 75, 193),
 }
+#: the shipped trees whose bench is a measured row of the paper's Table II: the app baseline
+#: (an app taught at one board pose) and the framework (the trees that localise the board)
+PAPER_ROW_OF_TREE: dict[str, str] = {
+    "app.yaml": "App",
+    "taskboard.yaml": "Framework",
+    "taskboard_fast.yaml": "Framework",
+}
+
+
+def paper_row(tree_name: str) -> str | None:
+    """The row of the paper's Table II that a bench of ``tree_name`` measures, or None."""
+    return PAPER_ROW_OF_TREE.get(tree_name)
+
+
 #: the paper's Table I: translation mean, std (mm), rotation mean, std (deg), over 8 trials
 PAPER_TABLE_I: dict[str, tuple[float, float, float, float]] = {
     "RGB-D": (9.8, 3.5, 0.72, 0.32),

@@ -98,7 +98,9 @@ def test_a_two_run_bench_writes_tables_that_count_the_reports(key_bench: Path) -
     # summary.md shows the same numbers beside the paper's
     md = (key_bench / "summary.md").read_text()
     rates = " | ".join(f"{t2[task]['rate_pct']:.1f}" for task in TASKS)
-    assert f"| **this bench** (real, 2 runs) | {rates} |" in md  # real: the default
+    # real and random: the defaults; the key tree alone measures no row of the paper's
+    assert f"| **this bench** (`tasks/key.yaml`, placement random, real, 2 runs) | {rates} |" in md
+    assert s["placement"]["name"] == "random"
     assert "| paper: Framework (10 runs) | 100 | 90 | 100 | 85 | 153 |" in md
     assert "| paper: RGB-D | 9.8 ± 3.5 | 0.72 ± 0.32 | 8 |" in md
     t1 = s["table_i"]["trans_mm"]

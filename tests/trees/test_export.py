@@ -17,6 +17,7 @@ from trees.spec import NodeSpec, parse_tree_file
 SHIPPED = [
     DEFAULT_TREE,
     TREES_DIR / "taskboard_fast.yaml",
+    TREES_DIR / "app.yaml",
     *sorted((TREES_DIR / "tasks").glob("*.yaml")),
 ]
 

@@ -9,7 +9,7 @@ import pytest
 from configs.errors import ConfigError
 from rgc.cli import main
 from trees.paths import TREES_DIR
-from trees.spec import parse_tree_file
+from trees.spec import NodeSpec, parse_tree_file
 
 GOOD = """\
 main: demo
@@ -131,13 +131,16 @@ def test_includes_bring_their_trees(tmp_path: Path) -> None:
 
 SHIPPED = [
     *sorted(TREES_DIR.glob("taskboard*.yaml")),
+    TREES_DIR / "app.yaml",
     *sorted((TREES_DIR / "tasks").glob("*.yaml")),
 ]
 
 
 def test_the_shipped_trees_are_there() -> None:
     names = {p.name for p in SHIPPED if p.is_file()}
+    assert {p.name for p in TREES_DIR.glob("*.yaml")} <= names
     assert names == {
+        "app.yaml",
         "taskboard.yaml",
         "taskboard_fast.yaml",
         "localize.yaml",
@@ -152,11 +155,40 @@ def test_the_shipped_trees_are_there() -> None:
 def test_every_shipped_tree_validates_and_locates_the_board_first(path: Path) -> None:
     tf = parse_tree_file(path)
     leaves = [n for n in tf.root.iterate() if n.skill]
-    assert leaves[0].skill == "LocateBoard"
+    # the app baseline is taught the board's pose instead (test_the_app_tree_...)
+    assert leaves[0].skill == ("TaughtBoard" if path.name == "app.yaml" else "LocateBoard")
     if path.name == "localize.yaml":  # the camera, then touch
         assert [n.skill for n in leaves[:3]] == ["LocateBoard", "GripperMove", "RefineBoard"]
     else:
         assert {"GripperMove", "MoveToTaskPose", "PressButton"} <= {n.skill for n in leaves}
+
+
+def test_the_app_tree_replays_the_taught_pose_without_localization_retries_or_recovery() -> None:
+    app = parse_tree_file(TREES_DIR / "app.yaml").root
+    kinds = [n.kind for n in app.iterate()]
+    assert {"LocateBoard", "RefineBoard", "ObserveFeature", "retry_adapt", "selector"}.isdisjoint(
+        kinds
+    )
+    assert kinds.count("TaughtBoard") == 1
+    assert {n.ports["board_pose"] for n in app.iterate() if n.kind == "MoveToTaskPose"} == {
+        "board_pose"
+    }
+    # the insertions are the default tree's Algorithm 1 children, parameter for parameter,
+    # as are the picks, the lid and the presses (the same subtrees)
+    board = parse_tree_file(TREES_DIR / "taskboard.yaml").root
+
+    def leaves(root: NodeSpec, kind: str) -> dict[str, object]:
+        return {n.name: n.params for n in root.iterate() if n.kind == kind}
+
+    for kind in ("Insert", "Grasp", "PressButton", "MoveArc", "PullOut"):
+        ours, theirs = leaves(app, kind), leaves(board, kind)
+        assert ours and ours.items() <= theirs.items(), kind
+    assert [n.name for n in app.iterate() if n.kind == "Insert"] == [
+        "key/insert/insert",
+        "plug/insert/insert",
+        "batteries/cell 1/insert/insert",
+        "batteries/cell 2/insert/insert",
+    ]
 
 
 def test_a_bad_subtree_argument_is_blamed_on_the_call_site(tmp_path: Path) -> None:

@@ -98,7 +98,7 @@ trees:
         # the fingers centre a cell along their closing axis only: search the plane
         ports: {offset: "{cell_offset}"}
         params: {n_max: 8, delta: 0.0004, pattern: spiral}
-        child:
+        child: &insert_cell_attempt
           sequence:
             name: attempt
             children:
@@ -117,6 +117,11 @@ trees:
                            search_force: 3.0, search_pitch: 0.0015, search_speed: 0.005,
                            drop: 0.0015, search_radius_max: 0.005, rest_from: 0.002,
                            timeout_s: 14.0}
+  # one attempt of the same insertion, without Algorithm 1 around it (the app baseline,
+  # trees/app.yaml): the attempt above, shared by the YAML anchor
+  insert_cell_once:
+    params: {hole: storage_1}
+    root: *insert_cell_attempt
   batteries:
     # pick, retreat: as the cell's
     params: {pick: pick_cell, retreat: 0.06}

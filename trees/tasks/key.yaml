@@ -68,7 +68,7 @@ trees:
         name: insert key (Algorithm 1)
         ports: {offset: "{key_offset}"}
         params: {n_max: 5, delta: 0.0005, axis: x, pattern: alternating}
-        child:
+        child: &insert_key_attempt
           sequence:
             name: attempt
             children:
@@ -89,6 +89,11 @@ trees:
                   params: {pcac: insert_key, z_lim: 0.023, t_lim: 6.0, search: spiral,
                            search_force: 3.0, search_pitch: 0.0005, search_speed: 0.005,
                            drop: 0.006, rest_from: 0.001, timeout_s: 28.0}
+  # one attempt of the same insertion, without Algorithm 1 around it (the app baseline,
+  # trees/app.yaml): the attempt above, shared by the YAML anchor
+  insert_key_once:
+    params: {lock: keyhole}
+    root: *insert_key_attempt
   key_alone:
     root:
       sequence:

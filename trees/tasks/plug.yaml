@@ -64,7 +64,7 @@ trees:
         name: insert plug (Algorithm 1)
         ports: {offset: "{plug_offset}"}
         params: {n_max: 8, delta: 0.0005, pattern: spiral}
-        child:
+        child: &insert_plug_attempt
           sequence:
             name: attempt
             children:
@@ -88,6 +88,11 @@ trees:
                            search_force: 3.0, search_pitch: 0.0015, search_speed: 0.005,
                            drop: 0.0015, rest_from: 0.0015, press_s: 0.3,
                            timeout_s: 12.0}
+  # one attempt of the same insertion, without Algorithm 1 around it (the app baseline,
+  # trees/app.yaml): the attempt above, shared by the YAML anchor
+  insert_plug_once:
+    params: {to: plug_target}
+    root: *insert_plug_attempt
   plug_alone:
     root:
       sequence:
