@@ -1,12 +1,21 @@
 """The app baseline (issue 16): trees/app.yaml solves a board standing where it was taught, the
 bench's ``--placement`` puts the board there (exactly, or with a person's error within the
-configured range, seeded on a stream of its own), and bad placements are refused."""
+configured range, seeded on a stream of its own), and bad placements are refused.
+
+The tests that build a World do so in a fresh interpreter: a World built and closed without a
+capture changes what a later World of the same process detects (seed 3's key run: its first
+estimate 1e-6 m off, its touches then 3.5 s shorter; so at 341ca3c too), and
+tests/rgc/test_bench.py compares an in-process bench with one on worker processes."""
 
 from __future__ import annotations
 
 import json
 import math
+import subprocess
+import sys
+import textwrap
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -18,18 +27,30 @@ from rgc.cli import main
 from rgc.trials import BenchSettings, run_bench
 from sim.placement import PLACEMENTS, person_error, placed_config, placement_region
 from sim.scene import load_world_config
-from sim.world import World
 from trees.paths import TREES_DIR
 
 APP = TREES_DIR / "app.yaml"
+
+
+def _fresh(code: str) -> Any:
+    """What ``code`` (Python) prints as JSON on its last line, run in a fresh interpreter."""
+    done = subprocess.run(
+        [sys.executable, "-c", textwrap.dedent(code)], capture_output=True, text=True, check=False
+    )
+    assert done.returncode == 0, done.stderr[-2000:]
+    return json.loads(done.stdout.strip().splitlines()[-1])
 
 
 def test_the_app_tree_solves_a_board_at_its_taught_pose(tmp_path: Path) -> None:
     """One bench run of the app tree on the real cell, the board where it was taught: every
     task latched by the judge (20 points), from the taught pose alone."""
     out = tmp_path / "bench"
-    code = main(["bench", "rgc:app.yaml", "--runs", "1", "--seed-base", "1", "--workers", "1",
-                 "--placement", "taught", "--out", str(out)])  # fmt: skip
+    code = _fresh(f"""
+        import json
+        from rgc.cli import main
+        print(json.dumps(main(["bench", "rgc:app.yaml", "--runs", "1", "--seed-base", "1",
+                               "--workers", "1", "--placement", "taught", "--out", {str(out)!r}])))
+    """)
     results = json.loads((out / "results.json").read_text())
     (run,) = results["runs"]
     assert code == 0 and run["status"] == "SUCCESS", run["failure"]
@@ -78,15 +99,24 @@ def test_the_world_stands_the_board_where_the_person_put_it_and_draws_the_rest_a
     World's own generator (its camera noise) is where a randomly placed board leaves it."""
     app, seed = load_app_baseline(), 11
     e = person_error(seed, app)
-    placed = World(seed, placed_config("replaced", seed, load_world_config(), app))
+    got = _fresh(f"""
+        import json
+        from sim.placement import placed_config
+        from sim.scene import load_world_config
+        from sim.world import World
+        placed = World({seed}, placed_config("replaced", {seed}, load_world_config()))
+        drawn = World({seed})
+        print(json.dumps({{
+            "placed": placed.truth.base_T_board.tolist(),
+            "drawn": drawn.truth.base_T_board.tolist(),
+            "same_rng": placed.rng.bit_generator.state == drawn.rng.bit_generator.state,
+        }}))
+    """)
     x, y, z = app.taught.xyz
     expected = pose_xyz_yaw(x + e.dx, y + e.dy, z, math.radians(app.taught.yaw_deg + e.dyaw_deg))
-    np.testing.assert_allclose(placed.truth.base_T_board, expected, atol=1e-12)
-    drawn = World(seed)
-    assert placed.rng.bit_generator.state == drawn.rng.bit_generator.state
-    assert not np.allclose(drawn.truth.base_T_board, expected, atol=1e-3)
-    placed.close()
-    drawn.close()
+    np.testing.assert_allclose(got["placed"], expected, atol=1e-12)
+    assert got["same_rng"]
+    assert not np.allclose(got["drawn"], expected, atol=1e-3)
 
 
 def test_bad_placements_are_refused_with_one_line(tmp_path: Path, capsys) -> None:
