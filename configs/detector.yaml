@@ -64,3 +64,25 @@ refined:
   point_threshold_m: 0.002      # m, inliers farther from the fit (on raised parts) dropped
   min_plane_points: 200
   max_normal_gap_deg: 10.0      # depth plane vs the homography's own normal; more: invalid depth
+
+# The learned method (`--method learned`, the paper's "learning-based" row of Table I): a small
+# keypoint network in the spirit of DOPE, trained on frames our simulator renders (`rgc
+# train-detector`, see README "The learned Board Detector"), run with OpenCV's DNN module.
+learned:
+  model: board_keypoints.onnx   # under configs/; its training record: board_keypoints.json
+  keypoints:                    # board frame, on the top face (z = 0), m: the network's channels
+    corner_mx_my: [-0.16, -0.11]  # the print's corners
+    corner_px_my: [0.16, -0.11]
+    corner_px_py: [0.16, 0.11]
+    corner_mx_py: [-0.16, 0.11]
+    centre: [0.0, 0.0]
+    blue_button: [-0.125, 0.070]
+    keyhole: [-0.055, -0.050]
+    port: [0.0, 0.065]
+    cradle: [0.040, -0.035]
+    storage: [0.110, -0.045]
+  input_size: [160, 120]        # px: the 640 x 480 frame resized by 1/4
+  min_belief: 0.3               # a belief map's peak below this holds no keypoint
+  min_keypoints: 6               # fewer: "no board"; 5 let PnP fit noise (a 6-DoF pose)
+  depth: true                   # refine with the depth plane (false: PnP on colour alone)
+  max_reprojection_px: 12.0     # keypoints farther from the PnP fit are dropped

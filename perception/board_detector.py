@@ -13,8 +13,13 @@ image is fitted by RANSAC. Then, by ``method``:
   normal and distance; the rays of all homography inliers are cut with that plane and a
   rigid in-plane fit (2-D Kabsch) of the reference points to those cuts gives the in-plane
   rotation and the translation, with inliers on raised parts rejected and refitted.
+- ``learned`` (the paper's learning-based comparison, DOPE-style; perception.
+  learned_keypoints): no SIFT. A keypoint network's belief maps give the print's corners and
+  a few board features in the image; planar PnP on them (IPPE, then Levenberg-Marquardt,
+  outlying keypoints dropped) gives the pose, and with ``learned.depth`` the refined method's
+  depth plane and in-plane fit replace PnP's depth and tilt, which are its weak part.
 
-Both give ``cam_T_board``; the pose in the base frame is the paper's eq. (1),
+All give ``cam_T_board``; the pose in the base frame is the paper's eq. (1),
 ``base_T_board = base_T_ee (at capture) @ ee_T_cam (calibrated) @ cam_T_board``.
 A failure raises ``DetectionError`` with a ``reason`` a skill can act on (move and retry).
 
@@ -52,6 +57,7 @@ from perception.geometry import (
     window_depth,
 )
 from perception.interfaces import RgbdFrame
+from perception.learned_keypoints import KeypointNetwork
 
 Arr = NDArray[np.float64]
 
@@ -88,10 +94,11 @@ class Detection:
     Attributes:
         base_T_board: board frame B_tb in the robot base (eq. 1), m.
         cam_T_board: board frame in the camera frame, m.
-        method: ``paper`` or ``refined``.
-        n_matches: SIFT matches that passed the ratio test.
-        n_inliers: matches consistent with the homography.
-        coverage: fraction of the print's area spanned by the inliers (convex hull).
+        method: ``paper``, ``refined`` or ``learned``.
+        n_matches: SIFT matches that passed the ratio test (learned: keypoints found).
+        n_inliers: matches consistent with the homography (learned: with the PnP fit).
+        coverage: fraction of the print's area spanned by the inliers (convex hull; learned:
+            the print's share inside the image, by the fitted pose).
         time_s: wall time of ``detect``, s.
         homography: 3x3, print (board x, y in m) to ideal pixels of the colour camera's
             (calibrated) K: the live image's pixels when the lens has no distortion.
@@ -140,6 +147,18 @@ def homography_problem(H: Arr, size_m: tuple[float, float], width: int, height: 
     return None
 
 
+def print_in_view(H: Arr, size_m: tuple[float, float], width: int, height: int) -> float:
+    """The share of the print's image (homography ``H``, print m -> px) that lies inside a
+    ``width`` x ``height`` image."""
+    quad = cv2.perspectiveTransform(print_corners(size_m).reshape(-1, 1, 2), H).reshape(-1, 2)
+    full = polygon_area(quad)
+    if full <= 0.0:
+        return 0.0
+    image = np.array([[0, 0], [width, 0], [width, height], [0, height]], dtype=np.float32)
+    inside, _ = cv2.intersectConvexConvex(quad.astype(np.float32), image)
+    return float(inside) / full
+
+
 @dataclass(frozen=True)
 class _Pinholes:
     """The colour camera's K (calibrated: rays, homography) and the K the depth image is
@@ -185,6 +204,7 @@ class BoardDetector:
             {"algorithm": 1, "trees": m.trees},  # FLANN_INDEX_KDTREE
             {"checks": m.checks},
         )
+        self._network: KeypointNetwork | None = None
         self._load_reference()
 
     def _load_reference(self) -> None:
@@ -225,7 +245,7 @@ class BoardDetector:
         Args:
             frame: an RGB-D capture with the hand pose at capture time.
             ee_T_cam: the CALIBRATED camera mount (configs/hand_eye.yaml).
-            method: ``paper`` or ``refined``; the config's default if ``None``.
+            method: ``paper``, ``refined`` or ``learned``; the config's default if ``None``.
             camera: the CALIBRATED colour camera (configs/camera_calibration.yaml); ``None``:
                 the intrinsics the frame reports, no distortion (an uncalibrated camera).
         Raises:
@@ -237,10 +257,12 @@ class BoardDetector:
         # detection depends only on the frame (not on what the process detected before)
         cv2.setRNGSeed(0)
         method = method or self.config.method
-        if method not in ("paper", "refined"):
-            raise ValueError(f"unknown method {method!r}; expected 'paper' or 'refined'")
+        if method not in ("paper", "refined", "learned"):
+            raise ValueError(f"unknown method {method!r}; expected 'paper', 'refined' or 'learned'")
         model = camera or CameraModel.pinhole(frame.intrinsics)
         pinholes = _Pinholes(model.K, frame.intrinsics.K)
+        if method == "learned":
+            return self._learned(frame, ee_T_cam, model, pinholes, t0)
         K = pinholes.K
         raw_px, board_xy, n_matches = self._match(frame.rgb)
         live_px = model.undistort_px(raw_px)
@@ -345,6 +367,109 @@ class BoardDetector:
         T[:3, :3] = nearest_rotation(np.column_stack([r1, r2, np.cross(r1, r2)]))
         T[:3, 3] = M[:, 2] * s
         return T if np.all(np.isfinite(T)) else None
+
+    # -- the learned method -------------------------------------------------------------
+    @property
+    def keypoint_network(self) -> KeypointNetwork:
+        """The learned method's network, loaded on first use (the other methods never need
+        its file)."""
+        if self._network is None:
+            self._network = KeypointNetwork(self.config.learned)
+        return self._network
+
+    def _learned(
+        self,
+        frame: RgbdFrame,
+        ee_T_cam: Arr,
+        model: CameraModel,
+        pinholes: _Pinholes,
+        t0: float,
+    ) -> Detection:
+        """Keypoints from the network, PnP on them, then (``learned.depth``) the refined
+        method's depth plane with the keypoints' rays."""
+        cfg = self.config.learned
+        raw_px, _ = self.keypoint_network.find(frame.rgb)
+        found = np.isfinite(raw_px[:, 0])
+        board_all = np.array(list(cfg.keypoints.values()), dtype=float)
+        n_found = int(found.sum())
+        if n_found < cfg.min_keypoints:
+            raise DetectionError(
+                Reason.NO_BOARD,
+                f"no board in view: the network finds {n_found} of the board's "
+                f"{len(board_all)} keypoints (at least {cfg.min_keypoints} needed)",
+            )
+        raw_px, board_xy = raw_px[found], board_all[found]
+        live_px = model.undistort_px(raw_px)
+        cam_T_pnp, keep = self._pnp(live_px, board_xy, pinholes.K)
+        raw_px, live_px, board_xy = raw_px[keep], live_px[keep], board_xy[keep]
+        H = pinholes.K @ np.column_stack([cam_T_pnp[:3, 0], cam_T_pnp[:3, 1], cam_T_pnp[:3, 3]])
+        H /= H[2, 2]
+        w, h = frame.intrinsics.width, frame.intrinsics.height
+        problem = homography_problem(H, self.config.reference.size_m, w, h)
+        if problem is not None:
+            raise DetectionError(Reason.DEGENERATE_HOMOGRAPHY, problem)
+        rough = frame.base_T_ee @ ee_T_cam @ cam_T_pnp
+        # ten keypoints' hull says little of how much is in view (two corners out of the
+        # image halve it): the share of the print that the fitted pose puts in the image does
+        coverage = print_in_view(H, self.config.reference.size_m, w, h)
+        if coverage < self.config.ransac.min_coverage:
+            raise DetectionError(
+                Reason.PARTIAL_VIEW,
+                f"{coverage:.0%} of the print is in the image by the {len(board_xy)} "
+                f"keypoints' pose (at least {self.config.ransac.min_coverage:.0%} needed): "
+                "the board is partly out of view",
+                rough,
+            )
+        if cfg.depth:
+            cam_T_board = self._refined(H, pinholes, frame.depth, live_px, board_xy, cam_T_pnp)
+        else:
+            cam_T_board = cam_T_pnp
+        return Detection(
+            base_T_board=frame.base_T_ee @ ee_T_cam @ cam_T_board,
+            cam_T_board=cam_T_board,
+            method="learned",
+            n_matches=n_found,
+            n_inliers=len(board_xy),
+            coverage=coverage,
+            time_s=time.perf_counter() - t0,
+            homography=H,
+            live_px=raw_px,
+            board_xy=board_xy,
+        )
+
+    def _pnp(self, live_px: Arr, board_xy: Arr, K: Arr) -> tuple[Arr, NDArray[np.bool_]]:
+        """``cam_T_board`` from keypoints on the top face (planar PnP: IPPE, then
+        Levenberg-Marquardt), the worst keypoint dropped while it is farther than
+        ``max_reprojection_px`` from the fit; and the kept keypoints' mask."""
+        cfg = self.config.learned
+        obj = np.column_stack([board_xy, np.zeros(len(board_xy))])
+        keep = np.ones(len(obj), dtype=bool)
+        while True:
+            ok, rvec, tvec = cv2.solvePnP(
+                obj[keep], live_px[keep], K, None, flags=cv2.SOLVEPNP_IPPE
+            )
+            if not ok:
+                raise DetectionError(
+                    Reason.DEGENERATE_HOMOGRAPHY, "PnP found no pose for the keypoints"
+                )
+            rvec, tvec = cv2.solvePnPRefineLM(obj[keep], live_px[keep], K, None, rvec, tvec)
+            proj, _ = cv2.projectPoints(obj, rvec, tvec, K, None)
+            err = np.linalg.norm(proj.reshape(-1, 2) - live_px, axis=1)
+            worst = int(np.argmax(np.where(keep, err, -1.0)))
+            if err[worst] <= cfg.max_reprojection_px:
+                break
+            if keep.sum() <= cfg.min_keypoints:
+                raise DetectionError(
+                    Reason.TOO_FEW_MATCHES,
+                    f"the keypoints disagree on the board's pose: {int(keep.sum())} left, the "
+                    f"worst {err[worst]:.0f} px off the fit (at most "
+                    f"{cfg.max_reprojection_px:g} px)",
+                )
+            keep[worst] = False
+        T = np.eye(4)
+        T[:3, :3] = cv2.Rodrigues(rvec)[0]
+        T[:3, 3] = tvec.ravel()
+        return T, keep
 
     # -- the paper's method --------------------------------------------------------------
     def _paper(self, H: Arr, pinholes: _Pinholes, depth: NDArray[np.float32]) -> Arr:

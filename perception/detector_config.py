@@ -11,7 +11,7 @@ from configs.schema import bounds, load
 from control.pose import Pose
 
 POS = bounds(lo=0.0, open_lo=True)
-Method = Literal["paper", "refined"]
+Method = Literal["paper", "refined", "learned"]
 
 
 @dataclass(frozen=True)
@@ -129,6 +129,45 @@ class RefinedConfig:
 
 
 @dataclass(frozen=True)
+class LearnedConfig:
+    """The learned method: a keypoint network's belief maps, then PnP (DOPE-style).
+
+    Attributes:
+        model: the ONNX network under configs/ (or a path), made by ``rgc train-detector``;
+            its training record is the JSON file beside it (same name, ``.json``).
+        keypoints: name -> board x, y on the top face (z = 0), m, in the network's channel
+            order: the print's corners and the board's features it is trained to find.
+        input_size: width, height the frame is resized to before the network, px.
+        min_belief: a belief map whose peak is lower holds no keypoint.
+        min_keypoints: fewer found keypoints: the detection fails ("no board").
+        depth: refine with the depth image (the refined method's plane through the print,
+            the keypoints' rays cut with it); ``false``: PnP on the colour image alone.
+        max_reprojection_px: keypoints farther than this from the PnP fit are dropped.
+    """
+
+    model: str = "board_keypoints.onnx"
+    keypoints: dict[str, tuple[float, float]] = field(default_factory=dict)
+    input_size: tuple[int, int] = field(default=(160, 120), metadata=bounds(lo=16))
+    min_belief: float = field(default=0.3, metadata=bounds(lo=0.0, hi=1.0, open_lo=True))
+    min_keypoints: int = field(default=6, metadata=bounds(lo=4))
+    depth: bool = True
+    max_reprojection_px: float = field(default=12.0, metadata=POS)
+
+    def __post_init__(self) -> None:
+        if self.keypoints and len(self.keypoints) < self.min_keypoints:
+            raise ValueError(
+                f"keypoints: {len(self.keypoints)} given, fewer than min_keypoints "
+                f"({self.min_keypoints})"
+            )
+
+    @property
+    def model_path(self) -> Path:
+        """The network: a file under configs/ unless the key holds a path."""
+        p = Path(self.model)
+        return p if p.is_absolute() or len(p.parts) > 1 else config_path(self.model)
+
+
+@dataclass(frozen=True)
 class DetectorConfig:
     """configs/detector.yaml.
 
@@ -145,6 +184,7 @@ class DetectorConfig:
     depth: DepthConfig = field(default_factory=DepthConfig)
     paper: PaperConfig = field(default_factory=PaperConfig)
     refined: RefinedConfig = field(default_factory=RefinedConfig)
+    learned: LearnedConfig = field(default_factory=LearnedConfig)
 
     @property
     def reference_path(self) -> Path:

@@ -214,7 +214,10 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("detect", help="the Board Detector alone, against ground truth")
     p.add_argument("--seed", type=int, default=0, help="world seed (board pose, noise)")
     p.add_argument(
-        "--method", choices=["paper", "refined"], default=None, help="default: detector.yaml"
+        "--method",
+        choices=["paper", "refined", "learned"],
+        default=None,
+        help="default: detector.yaml",
     )
     p.add_argument(
         "--faults",
@@ -257,6 +260,25 @@ def build_parser() -> argparse.ArgumentParser:
         "--px-per-mm", type=float, default=2.0, help="resolution of the rectified image (2)"
     )
     p.set_defaults(handler=_command("reference"))
+
+    p = sub.add_parser(
+        "train-detector",
+        help="render views and train the learned Board Detector (extra rgc[learn])",
+    )
+    p.add_argument("--out", metavar="DIR", required=True, help="where the network is written")
+    p.add_argument("--views", type=int, default=1500, help="views to render (1500)")
+    p.add_argument("--seed-base", type=int, default=1_000_000, help="first view's seed (1000000)")
+    p.add_argument("--faults", metavar="PROFILE", default="real", help="fault profile (real)")
+    p.add_argument("--data", metavar="FILE.npz", help="train on this rendered set instead")
+    p.add_argument("--epochs", type=int, default=30, help="passes over the views (30)")
+    p.add_argument("--batch", type=int, default=32, help="views per step (32)")
+    p.add_argument(
+        "--val-fraction", type=float, default=0.15, help="share held out for the check (0.15)"
+    )
+    p.add_argument("--seed", type=int, default=0, help="seeds the split and the training (0)")
+    p.add_argument("--workers", type=int, default=2, help="rendering processes (2)")
+    p.add_argument("--threads", type=int, default=2, help="PyTorch's CPU threads (2)")
+    p.set_defaults(handler=_command("train_detector"))
 
     p = sub.add_parser("robot", help="a real (or protocol-simulated) Franka: check, recover")
     p.add_argument(

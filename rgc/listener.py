@@ -64,6 +64,7 @@ class BoardBelief(RunObserver):
     def __init__(self, clock: Any = None) -> None:
         self.updates: list[BoardUpdate] = []
         self._clock = clock
+        self._vision: Any = None
 
     @property
     def base_T_board(self) -> Any:
@@ -72,8 +73,13 @@ class BoardBelief(RunObserver):
 
     @property
     def vision(self) -> Any:
-        """The first estimate: the camera's alone."""
-        return self.updates[0].pose if self.updates else None
+        """The camera's first estimate alone (None: the run detected nothing, as the app
+        baseline's, whose first estimate is the taught pose)."""
+        return self._vision
+
+    def on_detection(self, who: str, frame: Any, estimate: Any) -> None:
+        if self._vision is None:
+            self._vision = np.asarray(estimate.base_T_board, dtype=float).copy()
 
     def on_output(self, who: str, port: str, value: Any) -> None:
         if port == self.PORT:

@@ -30,15 +30,31 @@ class Failure:
 
 
 @dataclass(frozen=True)
+class MethodEstimate:
+    """One Board Detector method's ``base_T_board`` on the run's first frame, or why it found
+    none (rgc.method_comparison)."""
+
+    pose: NDArray[np.float64] | None
+    failure: str | None = None
+
+
+@dataclass(frozen=True)
 class BoardReport:
     """The board's true pose (simulation only) against the run's estimate, ``base_T_board``:
     the last one (after every refinement), the camera's alone (the first), and each update
-    in between (``updates``: who wrote it, when, the pose)."""
+    in between (``updates``: who wrote it, when, the pose); and ``methods``: every detector
+    method's estimate on the frame of the run's first detection (for Table I only)."""
 
     true_pose: NDArray[np.float64] | None = None
     estimated_pose: NDArray[np.float64] | None = None
     vision_pose: NDArray[np.float64] | None = None
     updates: tuple[BoardUpdate, ...] = ()
+    methods: dict[str, MethodEstimate] = field(default_factory=dict)
+
+    def method_error(self, method: str) -> tuple[float | None, float | None]:
+        """``method``'s translation (mm) and rotation (deg) error; None where it has none."""
+        m = self.methods.get(method)
+        return self._error(None if m is None else m.pose)
 
     def _error(self, T: NDArray[np.float64] | None) -> tuple[float | None, float | None]:
         if self.true_pose is None or T is None:
@@ -85,6 +101,15 @@ class BoardReport:
                 "rot_error_deg": self.vision_rot_error_deg,
             },
             "updates": [update(u) for u in self.updates],
+            "methods": {
+                name: {
+                    "pose": pose(m.pose),
+                    "trans_error_mm": self.method_error(name)[0],
+                    "rot_error_deg": self.method_error(name)[1],
+                    "failure": m.failure,
+                }
+                for name, m in self.methods.items()
+            },
         }
 
 

@@ -21,8 +21,10 @@ import py_trees
 from py_trees.common import Status
 
 from configs.errors import RgcError
+from perception.localizer import CalibratedBoardDetector
 from rgc.backend import Cell, SimCell
 from rgc.listener import BoardBelief, ComputeLog, EventLog, RunListener
+from rgc.method_comparison import MethodComparison
 from rgc.provenance import source_commit
 from rgc.report import BoardReport, Failure, RunReport
 from skills.context import SkillContext
@@ -95,6 +97,11 @@ def _run(
     hooks.add(compute)
     for listener in options.listeners:
         hooks.add(listener)
+    # every detector method on the run's first frame, for the report (simulation: truth)
+    comparison = None
+    if isinstance(cell.localizer, CalibratedBoardDetector) and cell.true_board_pose() is not None:
+        comparison = MethodComparison(cell.localizer)
+        hooks.add(comparison)
     model = getattr(cell.robot, "model", None)  # a real robot's, from its URDF
     ctx = SkillContext(
         robot=cell.robot,
@@ -155,6 +162,7 @@ def _run(
             estimated_pose=None if estimate is None else np.asarray(estimate, dtype=float),
             vision_pose=belief.vision,
             updates=tuple(belief.updates),
+            methods={} if comparison is None else comparison.estimates(),
         ),
         judge=cell.judge().with_compute(spent),
         skills=[dataclasses.replace(r) for r in ctx.records.values()],

@@ -120,14 +120,17 @@ def render(s: dict[str, Any], figures: dict[str, str]) -> str:
         "| | translational error [mm] | rotational error [deg] | runs |",
         "|---|---|---|---|",
         f"| **this bench: vision only** | {_pm(t1['vision']['trans_mm'], 2)} "
-        f"| {_pm(t1['vision']['rot_deg'], 3)} | {t1['n']}/{n} localised |",
+        f"| {_pm(t1['vision']['rot_deg'], 3)} | {t1['vision']['n']}/{n} localised |",
+        *_method_rows(t1.get("methods", {})),
         f"| **this bench: refined by touch** (the run's last estimate) "
         f"| {_pm(t1['trans_mm'], 2)} | {_pm(t1['rot_deg'], 3)} "
         f"| {t1['refined_runs']}/{n} refined |",
     ]
     for who, (tm, ts, rm, rs) in PAPER_TABLE_I.items():
         lines.append(f"| paper: {who} | {tm:g} ± {ts:g} | {rm:g} ± {rs:g} | 8 |")
-    lines += ["", "Mean ± sample standard deviation against the simulator's true board pose.",
+    lines += ["", "Mean ± sample standard deviation against the simulator's true board pose. "
+              "The method rows are each detector method on the frame of the run's first "
+              "detection (the run itself used only the one configs/detector.yaml names).",
               "", _figure(figures, "pose_error", "board pose error")]  # fmt: skip
     lines += _budget(s.get("error_budget"))
     lines += _retries(s["retry_adapt"])
@@ -152,6 +155,26 @@ def _placement(p: dict[str, Any]) -> str:
         t = p["taught"]
         text += f" (taught at {t['xyz']} m, yaw {t['yaw_deg']:g} deg: configs/app_baseline.yaml)"
     return text
+
+
+#: Table I's labels of the detector methods
+METHOD_LABELS = {
+    "paper": "RGB-D, the paper's three points",
+    "refined": "RGB-D, refined (print plane + rays)",
+    "learned": "learned keypoints (DOPE-style)",
+}
+
+
+def _method_rows(methods: dict[str, Any]) -> list[str]:
+    rows = []
+    for name, m in methods.items():
+        failed = m["frames"] - m["n"]
+        rows.append(
+            f"| this bench, first frame: {METHOD_LABELS.get(name, name)} "
+            f"| {_pm(m['trans_mm'], 2)} | {_pm(m['rot_deg'], 3)} "
+            f"| {m['n']}/{m['frames']} found" + (f", {failed} failed" if failed else "") + " |"
+        )
+    return rows
 
 
 def _budget(rows: list[dict[str, Any]] | None) -> list[str]:

@@ -62,6 +62,8 @@ EVENT_SUBTREES: dict[str, str] = {
     "battery_2": "batteries/cell 2/",
     "stop_button": "stop/",
 }
+#: the Board Detector's methods in Table I's order (rgc.method_comparison)
+METHOD_ORDER = ("paper", "refined", "learned")
 #: RetryAdaptPose nodes (Algorithm 1) are named so in the trees
 RETRY_MARK = "(Algorithm 1)"
 
@@ -130,20 +132,42 @@ def table_ii(reports: Sequence[Report]) -> dict[str, Any]:
     return out
 
 
+def _methods(reports: Sequence[Report]) -> dict[str, dict[str, Any]]:
+    """Every detector method on each run's first frame (rgc.method_comparison): its errors
+    over the runs where it found the board, and on how many runs it did not."""
+    names = sorted({m for r in reports for m in r.board.methods}, key=METHOD_ORDER.index)
+    out: dict[str, dict[str, Any]] = {}
+    for name in names:
+        tried = [r for r in reports if name in r.board.methods]
+        errors = [r.board.method_error(name) for r in tried]
+        found = [(t, d) for t, d in errors if t is not None and d is not None]
+        out[name] = {
+            "frames": len(tried),
+            "n": len(found),
+            "failures": sorted({f for r in tried if (f := r.board.methods[name].failure)}),
+            "trans_mm": _stats([t for t, _ in found]),
+            "rot_deg": _stats([d for _, d in found]),
+        }
+    return out
+
+
 def table_i(reports: Sequence[Report]) -> dict[str, Any]:
     """Board pose error (mean, sample std, median, max) over the runs that localised it: the
     run's last estimate (refined by touch and by the tasks' successes) and, as ``vision``,
     the camera's alone."""
     located = [r for r in reports if r.board.trans_error_mm is not None]
+    seen = [r for r in located if r.board.vision_trans_error_mm is not None]
     return {
         "n": len(located),
         "trans_mm": _stats([r.board.trans_error_mm for r in located]),
         "rot_deg": _stats([r.board.rot_error_deg for r in located]),
         "vision": {
-            "trans_mm": _stats([r.board.vision_trans_error_mm for r in located]),
-            "rot_deg": _stats([r.board.vision_rot_error_deg for r in located]),
+            "n": len(seen),
+            "trans_mm": _stats([r.board.vision_trans_error_mm for r in seen]),
+            "rot_deg": _stats([r.board.vision_rot_error_deg for r in seen]),
         },
         "refined_runs": sum(len(r.board.updates) > 1 for r in located),
+        "methods": _methods(reports),
         "points": [
             {
                 "seed": r.seed,

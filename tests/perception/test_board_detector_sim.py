@@ -86,6 +86,38 @@ def test_both_methods_localise_the_rendered_board_within_their_limits(
         assert t * 1e3 <= mm and np.degrees(r) <= deg, (method, t * 1e3, np.degrees(r))
 
 
+def _placed(placement) -> World:
+    if isinstance(placement, int):
+        return World(seed=placement)
+    x, y, yaw = placement
+    return World(seed=1, base_T_board=pose_xyz_yaw(x, y, 0.04, np.radians(yaw)))
+
+
+@pytest.mark.parametrize(
+    "placement",
+    [p for p in PLACEMENTS if p.id in ("near-right-yaw-45", "far-left-yaw+45", "seed7", "seed11")],
+)
+def test_the_learned_method_localises_boards_of_its_training_range(
+    detector: BoardDetector, mount, camera, motion, placement
+) -> None:
+    """The shipped network was trained on yaws within ±55° (rgc train-detector's views): the
+    placement region's ±45° and its corners, two of them with the board's corner out of view."""
+    world = _placed(placement)
+    frame = overhead_frame(world, motion, detector)
+    det = detector.detect(frame, mount, "learned", camera=camera)
+    t, r = pose_error(det.base_T_board, world.truth.base_T_board)
+    assert t * 1e3 <= 3.0 and np.degrees(r) <= 0.5, (t * 1e3, np.degrees(r))
+
+
+def test_the_learned_method_refuses_a_board_turned_past_its_training(
+    detector: BoardDetector, mount, camera, motion
+) -> None:
+    world = _placed((0.40, 0.20, 180.0))
+    frame = overhead_frame(world, motion, detector)
+    with pytest.raises(DetectionError):  # never a confident wrong pose
+        detector.detect(frame, mount, "learned", camera=camera)
+
+
 def test_no_board_in_view(detector: BoardDetector, mount, camera, motion) -> None:
     frame = overhead_frame(World(seed=2, with_board=False), motion, detector)
     with pytest.raises(DetectionError, match="no board in view") as err:

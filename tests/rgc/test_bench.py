@@ -84,6 +84,15 @@ def test_a_two_run_bench_writes_tables_that_count_the_reports(key_bench: Path) -
     assert s["table_i"]["n"] == 2
     assert s["table_i"]["trans_mm"]["mean"] == pytest.approx(statistics.fmean(trans))
     assert s["table_i"]["trans_mm"]["std"] == pytest.approx(statistics.stdev(trans))
+    # and every detector method on each run's first frame, the run's own (refined) among them
+    methods = s["table_i"]["methods"]
+    assert list(methods) == ["paper", "refined", "learned"]
+    for name, m in methods.items():
+        errors = [r["board"]["methods"][name]["trans_error_mm"] for r in runs]
+        assert m["frames"] == 2 and m["n"] == sum(e is not None for e in errors)
+    assert [r["board"]["methods"]["refined"]["pose"] for r in runs] == [
+        r["board"]["vision"]["pose"] for r in runs
+    ]
     # Algorithm 1: the key insertion node's attempts
     # (the first round's node: "insert again" runs a second one, "... #2", only after it)
     (retry,) = [
@@ -103,6 +112,7 @@ def test_a_two_run_bench_writes_tables_that_count_the_reports(key_bench: Path) -
     assert s["placement"]["name"] == "random"
     assert "| paper: Framework (10 runs) | 100 | 90 | 100 | 85 | 153 |" in md
     assert "| paper: RGB-D | 9.8 ± 3.5 | 0.72 ± 0.32 | 8 |" in md
+    assert "| this bench, first frame: learned keypoints (DOPE-style) |" in md
     t1 = s["table_i"]["trans_mm"]
     assert f"{t1['mean']:.2f} ± {t1['std']:.2f}" in md
     assert "![success per task](success.png)" in md and "All: 3, 4." in md

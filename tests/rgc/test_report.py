@@ -58,6 +58,11 @@ def test_a_run_report_has_compute_profile_and_commit(tmp_path: Path) -> None:
     assert r["compute_time_s"] == pytest.approx(
         r["compute"]["detection_s"] + r["compute"]["ik_s"] + r["compute"]["planning_s"]
     )
+    # every detector method on the run's first frame: the run's own (refined) is its vision
+    methods = r["board"]["methods"]
+    assert list(methods) == ["paper", "refined", "learned"]
+    assert methods["refined"]["pose"] == r["board"]["vision"]["pose"]
+    assert all(m["failure"] is None and m["trans_error_mm"] < 5.0 for m in methods.values())
     judge = r["judge"]
     assert judge["started"] and judge["effective_trial_time_s"] >= judge["trial_time_s"]
     assert r["commit"] == source_commit()
