@@ -228,6 +228,10 @@ class BoardDetector:
         self._ref_xy = np.column_stack([(tu - 0.5) * sx, (0.5 - tv) * sy])
         self._ref_desc = desc.astype(np.float32)
         self._matcher.add([self._ref_desc])
+        # the k-d trees are randomised here too, from OpenCV's global generator: seeded, so
+        # that a detector is the same whatever the process did before (0 is the generator's
+        # state in a fresh process: the same trees as ever)
+        cv2.setRNGSeed(0)
         self._matcher.train()
         self.reference_size_px = (w, h)
         self.reference_features = len(kps)

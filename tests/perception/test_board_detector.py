@@ -190,3 +190,20 @@ def test_bad_detector_config_names_file_and_key(tmp_path) -> None:
     bad.write_text(text)
     with pytest.raises(ConfigError, match=r"detector.yaml: method: expected one of"):
         load_detector_config(bad)
+
+
+def test_a_detector_is_the_same_whatever_the_process_drew_before(
+    detector_config, synthetic_frame, looking_down
+) -> None:
+    """FLANN randomises its k-d trees from OpenCV's global generator when the detector is
+    made: a detector made after other draws must still match as one made first."""
+    import cv2
+
+    frame = synthetic_frame(looking_down(0.02, -0.01, 0.68, 0.4), seed=5)
+    poses = []
+    for seed in (0, 12345):
+        cv2.setRNGSeed(seed)
+        cv2.randu(np.zeros(100), 0, 1)  # whatever came before
+        det = BoardDetector(detector_config).detect(frame, EE_T_CAM, "refined")
+        poses.append(det.cam_T_board)
+    np.testing.assert_array_equal(poses[0], poses[1])

@@ -1,21 +1,12 @@
 """The app baseline (issue 16): trees/app.yaml solves a board standing where it was taught, the
 bench's ``--placement`` puts the board there (exactly, or with a person's error within the
-configured range, seeded on a stream of its own), and bad placements are refused.
-
-The tests that build a World do so in a fresh interpreter: a World built and closed without a
-capture changes what a later World of the same process detects (seed 3's key run: its first
-estimate 1e-6 m off, its touches then 3.5 s shorter; so at 341ca3c too), and
-tests/rgc/test_bench.py compares an in-process bench with one on worker processes."""
+configured range, seeded on a stream of its own), and bad placements are refused."""
 
 from __future__ import annotations
 
 import json
 import math
-import subprocess
-import sys
-import textwrap
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 import pytest
@@ -27,30 +18,18 @@ from rgc.cli import main
 from rgc.trials import BenchSettings, run_bench
 from sim.placement import PLACEMENTS, person_error, placed_config, placement_region
 from sim.scene import load_world_config
+from sim.world import World
 from trees.paths import TREES_DIR
 
 APP = TREES_DIR / "app.yaml"
-
-
-def _fresh(code: str) -> Any:
-    """What ``code`` (Python) prints as JSON on its last line, run in a fresh interpreter."""
-    done = subprocess.run(
-        [sys.executable, "-c", textwrap.dedent(code)], capture_output=True, text=True, check=False
-    )
-    assert done.returncode == 0, done.stderr[-2000:]
-    return json.loads(done.stdout.strip().splitlines()[-1])
 
 
 def test_the_app_tree_solves_a_board_at_its_taught_pose(tmp_path: Path) -> None:
     """One bench run of the app tree on the real cell, the board where it was taught: every
     task latched by the judge (20 points), from the taught pose alone."""
     out = tmp_path / "bench"
-    code = _fresh(f"""
-        import json
-        from rgc.cli import main
-        print(json.dumps(main(["bench", "rgc:app.yaml", "--runs", "1", "--seed-base", "1",
-                               "--workers", "1", "--placement", "taught", "--out", {str(out)!r}])))
-    """)
+    args = ["--runs", "1", "--seed-base", "1", "--workers", "1", "--placement", "taught"]
+    code = main(["bench", "rgc:app.yaml", *args, "--out", str(out)])
     results = json.loads((out / "results.json").read_text())
     (run,) = results["runs"]
     assert code == 0 and run["status"] == "SUCCESS", run["failure"]
@@ -99,19 +78,15 @@ def test_the_world_stands_the_board_where_the_person_put_it_and_draws_the_rest_a
     World's own generator (its camera noise) is where a randomly placed board leaves it."""
     app, seed = load_app_baseline(), 11
     e = person_error(seed, app)
-    got = _fresh(f"""
-        import json
-        from sim.placement import placed_config
-        from sim.scene import load_world_config
-        from sim.world import World
-        placed = World({seed}, placed_config("replaced", {seed}, load_world_config()))
-        drawn = World({seed})
-        print(json.dumps({{
-            "placed": placed.truth.base_T_board.tolist(),
-            "drawn": drawn.truth.base_T_board.tolist(),
-            "same_rng": placed.rng.bit_generator.state == drawn.rng.bit_generator.state,
-        }}))
-    """)
+    placed = World(seed, placed_config("replaced", seed, load_world_config()))
+    drawn = World(seed)
+    got = {
+        "placed": placed.truth.base_T_board,
+        "drawn": drawn.truth.base_T_board,
+        "same_rng": placed.rng.bit_generator.state == drawn.rng.bit_generator.state,
+    }
+    placed.close()
+    drawn.close()
     x, y, z = app.taught.xyz
     expected = pose_xyz_yaw(x + e.dx, y + e.dy, z, math.radians(app.taught.yaw_deg + e.dyaw_deg))
     np.testing.assert_allclose(got["placed"], expected, atol=1e-12)
