@@ -98,7 +98,7 @@ def run(args: argparse.Namespace) -> int:
         "fault_profile": data.profile,
         "data": args.data or DATA,
         # the set is a function of its seeds and profile: this command renders it again
-        "render_command": f"rgc train-detector --views {len(data)} --seed-base "
+        "render_command": f"rgc train-detector --out DIR --views {len(data)} --seed-base "
         f"{int(data.seeds.min())} --faults {data.profile}",
         "data_bytes": int(data.images.nbytes + data.keypoints.nbytes + data.visible.nbytes),
         "train_views": len(train_idx),
