@@ -330,7 +330,11 @@ class FrankaRobot:
                     g = raw.gravity if self.gravity_source == "robot" else self.robot_gravity(state)
                     before = raw.tau_J_d if sent is None else sent
                     command = self.guard.limit_rate(tau - g, before)
-                    self.guard.check(state, command + g, command, before)
+                    # the controller's own request is judged, not the limited command: a
+                    # request beyond a joint's torque stops on its first cycle, where the
+                    # limited one would reach the limit only after the joint had sped up
+                    # (12 ms at the rate limit; on a busy machine its velocity tripped first)
+                    self.guard.check(state, tau, command, before)
                 except Exception as exc:  # the guard's stop or a controller's error
                     reason = (
                         str(exc)

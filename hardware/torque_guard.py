@@ -59,9 +59,10 @@ class TorqueGuard:
         return np.clip(limited, -self.tau_max, self.tau_max)
 
     def check(self, state: RobotState, tau: Vec, sent: Vec, sent_before: Vec) -> None:
-        """Raise ``RobotFault`` naming the joint if ``tau`` (the total torque, Nm) or ``sent``
-        (what goes to the robot, after its own gravity compensation) breaks a limit, or the
-        state's velocity does; ``sent_before`` was sent one cycle earlier."""
+        """Raise ``RobotFault`` naming the joint if ``tau`` (the controller's request, the
+        total torque, Nm) or ``sent`` (what goes to the robot, after its own gravity
+        compensation) breaks a limit, or the state's velocity does; ``sent_before`` was sent
+        one cycle earlier."""
         if not np.all(np.isfinite(sent)):
             j = int(np.flatnonzero(~np.isfinite(sent))[0])
             raise RobotFault(f"joint {j + 1}: the controller commanded {sent[j]} Nm")
