@@ -26,12 +26,13 @@ from configs.schema import param
 from control.cartesian import CartesianLineController
 from control.guarded import GuardedLineController
 from control.ik import IkError, solve_ik
+from control.planner import CollisionChecker
 from control.transforms import make_T, rot_z, rotation_angle, rpy_to_R
 from perception.board_belief import BoardBelief, Observation
 from skills.base import Skill, SkillFailure, SkillParams, as_pose, timeout_field
 from skills.context import SkillConfigs
 from skills.joint_motion import JointMotion
-from skills.motion import POSE_PORT
+from skills.motion import POSE_PORT, line_in_reach
 from skills.registry import register
 from skills.touch_config import TouchConfig
 
@@ -42,6 +43,13 @@ Mat = NDArray[np.float64]
 _ABOVE = 0.04
 #: m/s of the lines between the touches
 _LINE_SPEED = 0.1
+#: the descent to a touch's start has ended this far from it (m): the arm was held on the way
+#: (a joint at its limit) and the probe would start from where it was stopped, so the touch is
+#: skipped. Measured (`real`): a free descent ends 1.2-2.9 mm from its start once the set
+#: point has arrived and the arm is still (joint friction, no hold integral); seeds 6003 and
+#: 6037, with joint 7 and joint 4 at their limits, ended 12 and 15 mm short and touched in the
+#: air and over the housing's edge (1.2 deg, and 5.7 mm, of error in the fit)
+_START_TOLERANCE = 0.005
 
 BELIEF_PORT = PortInformation(
     data_type=BoardBelief,
@@ -298,7 +306,7 @@ class RefineBoard(JointMotion):
                             state.q,
                             self.ctx.motion.ik,
                             rng=np.random.default_rng(round(state.t * 1000)),
-                            accept=lambda q: not checker.in_collision(q, state.gripper_width),
+                            accept=lambda q, touch=touch: self._can_touch(q, touch, checker),
                         ).q
                 except IkError as exc:
                     reasons.append(str(exc))
@@ -314,6 +322,14 @@ class RefineBoard(JointMotion):
                 return
             self.event(f"{name}: out of reach, skipped ({'; '.join(reasons)})")
         self._phase = "done"
+
+    def _can_touch(self, q: Mat, touch: _Touch, checker: CollisionChecker) -> bool:
+        """From ``q`` above it, the touch's lines stay in reach (to its start, then past the
+        expected contact to its end) and ``q`` is clear of collisions."""
+        model, ik = self.ctx.model, self.ctx.motion.ik
+        if checker.in_collision(q, self.ctx.robot.state().gripper_width):
+            return False
+        return line_in_reach(model, ik, q, touch.start) and line_in_reach(model, ik, q, touch.end)
 
     def _back_off(self) -> None:
         """After a touch: an edge's back out to where it started, a surface's straight up."""
@@ -368,6 +384,16 @@ class RefineBoard(JointMotion):
                 self._line(self._touch.start)
         elif phase == "descend":
             if _line_done(self, self.controller):
+                short = float(np.linalg.norm(self.hand_pose()[:3, 3] - self._touch.start[:3, 3]))
+                if short > _START_TOLERANCE:
+                    self._missed.append(self._touch.name)
+                    self.event(
+                        f"{self._touch.name}: the arm stopped {short * 1e3:.1f} mm from the "
+                        "touch's start (held on the way), skipped"
+                    )
+                    self._phase = "lift"
+                    self._line(self._touch.above)
+                    return Status.RUNNING
                 self._phase = "probe"
                 self._touch_expected = self.ctx.touch.clearance
                 self.controller = _guarded(self, self._touch.end)
