@@ -15,8 +15,6 @@ from py_trees.ports import PortInformation
 from configs.schema import param
 from control.cartesian import CartesianArcController, CartesianLineController
 from control.ik import IkError, solve_ik
-from control.model import RobotModel
-from control.motion_config import IkParams
 from control.transforms import make_T, rot_z, rotation_angle
 from skills.base import Skill, SkillFailure, SkillParams, as_pose, timeout_field
 from skills.context import SkillConfigs
@@ -220,22 +218,18 @@ class MoveToTaskPose(JointMotion):
         (the line that follows moves the arm continuously from it)."""
         end = pose.copy()
         end[:3, 3] -= self.params.approach * board[:3, 2]
-        return line_in_reach(self.ctx.model, self.ctx.motion.ik, q, end)
-
-
-def line_in_reach(model: RobotModel, ik: IkParams, q: np.ndarray, end: np.ndarray) -> bool:
-    """A straight hand motion from configuration ``q`` to pose ``end`` stays in reach: ``end``
-    has an IK solution within ``APPROACH_STEP_RAD`` of ``q`` on every joint (the line moves
-    the arm continuously) and ``APPROACH_LIMIT_MARGIN_RAD`` inside every joint limit (a line
-    whose end needs a joint beyond its limit stops short there)."""
-    params = dataclasses.replace(
-        ik, seeds=1, extra_seeds=0, q7_samples=0, joint_limit_margin=APPROACH_LIMIT_MARGIN_RAD
-    )
-    try:
-        q_end = solve_ik(model, end, q, params).q
-    except IkError:
-        return False
-    return float(np.max(np.abs(q_end - q))) <= APPROACH_STEP_RAD
+        params = dataclasses.replace(
+            self.ctx.motion.ik,
+            seeds=1,
+            extra_seeds=0,
+            q7_samples=0,
+            joint_limit_margin=APPROACH_LIMIT_MARGIN_RAD,
+        )
+        try:
+            q_end = solve_ik(self.ctx.model, end, q, params).q
+        except IkError:
+            return False
+        return float(np.max(np.abs(q_end - q))) <= APPROACH_STEP_RAD
 
 
 @dataclass(frozen=True)

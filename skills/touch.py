@@ -26,13 +26,14 @@ from configs.schema import param
 from control.cartesian import CartesianLineController
 from control.guarded import GuardedLineController
 from control.ik import IkError, solve_ik
+from control.line_reach import line_in_limits
 from control.planner import CollisionChecker
 from control.transforms import make_T, rot_z, rotation_angle, rpy_to_R
 from perception.board_belief import BoardBelief, Observation
 from skills.base import Skill, SkillFailure, SkillParams, as_pose, timeout_field
 from skills.context import SkillConfigs
 from skills.joint_motion import JointMotion
-from skills.motion import POSE_PORT, line_in_reach
+from skills.motion import APPROACH_LIMIT_MARGIN_RAD, POSE_PORT
 from skills.registry import register
 from skills.touch_config import TouchConfig
 
@@ -324,12 +325,15 @@ class RefineBoard(JointMotion):
         self._phase = "done"
 
     def _can_touch(self, q: Mat, touch: _Touch, checker: CollisionChecker) -> bool:
-        """From ``q`` above it, the touch's lines stay in reach (to its start, then past the
-        expected contact to its end) and ``q`` is clear of collisions."""
-        model, ik = self.ctx.model, self.ctx.motion.ik
-        if checker.in_collision(q, self.ctx.robot.state().gripper_width):
+        """``q`` above the touch is clear of collisions, and the touch's lines from it (down
+        to its start, then on past the expected contact to its end) keep every joint inside
+        its limits by the margin the approaches keep."""
+        width = self.ctx.robot.state().gripper_width
+        if checker.in_collision(q, width):
             return False
-        return line_in_reach(model, ik, q, touch.start) and line_in_reach(model, ik, q, touch.end)
+        return line_in_limits(
+            self.ctx.model, q, [touch.start, touch.end], APPROACH_LIMIT_MARGIN_RAD, width
+        )
 
     def _back_off(self) -> None:
         """After a touch: an edge's back out to where it started, a surface's straight up."""

@@ -14,7 +14,7 @@ from control.ik import solve_ik
 from control.joint_controller import JointTrajectoryController
 from control.transforms import make_T, rot_x, rot_z, rotation_angle
 from skills.context import SkillConfigs
-from skills.motion import MoveLinear, MoveToTaskPose, MoveToTaskPoseParams, line_in_reach
+from skills.motion import MoveLinear, MoveToTaskPose, MoveToTaskPoseParams
 from skills.task_poses import base_T_task
 
 from .fakes import follow_joint_trajectory, make_cell, tick
@@ -160,21 +160,6 @@ def test_an_approach_out_of_reach_refuses_the_goal(model, configs, approach, rea
         assert status == Status.FAILURE
         assert cell.ctx.records["to_task"].message.startswith("no reachable goal: the ")
         assert cell.observer.controllers == []
-
-
-def test_a_line_whose_end_needs_a_joint_beyond_its_limit_is_out_of_reach(model, configs) -> None:
-    """The hand looking down, joint 7 0.15 rad inside its upper limit: 2 cm straight down is in
-    reach; 2 cm down with the hand turned as 0.3 rad more of joint 7 would turn it is not (a
-    line there stops short where the joint meets its limit)."""
-    q = np.array([0.0, 0.2, 0.0, -1.2, 0.0, 1.4, model.q_upper[6] - 0.15])
-    down = model.fk(q)
-    down[2, 3] -= 0.02
-    q_turned = q.copy()
-    q_turned[6] += 0.3
-    turned = model.fk(q_turned)
-    turned[2, 3] -= 0.02
-    assert line_in_reach(model, configs.motion.ik, q, down)
-    assert not line_in_reach(model, configs.motion.ik, q, turned)
 
 
 def test_move_to_task_pose_without_a_board_pose_fails_naming_the_port(model, configs) -> None:
