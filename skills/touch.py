@@ -44,13 +44,15 @@ Mat = NDArray[np.float64]
 _ABOVE = 0.04
 #: m/s of the lines between the touches
 _LINE_SPEED = 0.1
-#: the descent to a touch's start has ended this far from it (m): the arm was held on the way
-#: (a joint at its limit) and the probe would start from where it was stopped, so the touch is
-#: skipped. Measured (`real`): a free descent ends 1.2-2.9 mm from its start once the set
-#: point has arrived and the arm is still (joint friction, no hold integral); seeds 6003 and
-#: 6037, with joint 7 and joint 4 at their limits, ended 12 and 15 mm short and touched in the
-#: air and over the housing's edge (1.2 deg, and 5.7 mm, of error in the fit)
-_START_TOLERANCE = 0.005
+#: the descent to a touch's start arrives once the hand is this close to it (m) and the arm
+#: still: its hold's integral takes out what the joints' friction leaves (without it, seen
+#: 1.2-5.2 mm in the `real` cell), so that every probe starts where it was planned
+_START_ARRIVED = 0.001
+#: a descent that has not come this close (m) within the hold's wait was held on the way (a
+#: joint at its limit) and its probe would start from where it stopped: the touch is skipped.
+#: Seeds 6003 and 6037 (`real`), joint 7 and joint 4 at their limits, had ended 12 and 15 mm
+#: short and touched in the air and over the housing's edge (1.2 deg and 5.7 mm in the fit)
+_START_TOLERANCE = 0.003
 
 BELIEF_PORT = PortInformation(
     data_type=BoardBelief,
@@ -97,10 +99,14 @@ def publish(skill: Skill, before: BoardBelief, after: BoardBelief, what: str) ->
     )
 
 
-def _line_done(skill: Skill, c: CartesianLineController) -> bool:
+def _line_done(skill: Skill, c: CartesianLineController, within: float | None = None) -> bool:
+    """The line's set point has arrived and the arm is still (and, with ``within``, the hand
+    that close to the set point, m), or ``cartesian.hold_wait_s`` has passed since."""
     if not c.done:
         return False
-    return skill.settled() or c.t - c.duration >= skill.ctx.motion.cartesian.hold_wait_s
+    if c.t - c.duration >= skill.ctx.motion.cartesian.hold_wait_s:
+        return True
+    return skill.settled() and (within is None or c.position_error() <= within)
 
 
 def _guarded(skill: Skill, goal: Mat) -> GuardedLineController:
@@ -344,12 +350,16 @@ class RefineBoard(JointMotion):
             self._phase = "retreat"
             self._line(self._touch.start)
 
-    def _line(self, goal: Mat) -> None:
+    def _line(self, goal: Mat, hold: bool = False) -> None:
+        """A line to ``goal``; ``hold``: with the hold's integral at its end (motion.yaml)."""
+        cartesian = self.ctx.motion.cartesian
         self.controller = CartesianLineController(
             self.ctx.model,
             goal,
             speed=_LINE_SPEED,
             previous_user_torque=self.previous_user_torque(),
+            hold_integral_rate=cartesian.hold_integral_rate if hold else 0.0,
+            hold_integral_limit=cartesian.hold_integral_limit,
         )
         self.set_controller(self.controller)
 
@@ -385,9 +395,9 @@ class RefineBoard(JointMotion):
         if phase == "approach":
             if super().step() == Status.SUCCESS:
                 self._phase = "descend"
-                self._line(self._touch.start)
+                self._line(self._touch.start, hold=True)
         elif phase == "descend":
-            if _line_done(self, self.controller):
+            if _line_done(self, self.controller, within=_START_ARRIVED):
                 short = float(np.linalg.norm(self.hand_pose()[:3, 3] - self._touch.start[:3, 3]))
                 if short > _START_TOLERANCE:
                     self._missed.append(self._touch.name)
