@@ -26,12 +26,14 @@ from configs.schema import param
 from control.cartesian import CartesianLineController
 from control.guarded import GuardedLineController
 from control.ik import IkError, solve_ik
+from control.line_reach import line_in_limits
+from control.planner import CollisionChecker
 from control.transforms import make_T, rot_z, rotation_angle, rpy_to_R
 from perception.board_belief import BoardBelief, Observation
 from skills.base import Skill, SkillFailure, SkillParams, as_pose, timeout_field
 from skills.context import SkillConfigs
 from skills.joint_motion import JointMotion
-from skills.motion import POSE_PORT
+from skills.motion import APPROACH_LIMIT_MARGIN_RAD, POSE_PORT
 from skills.registry import register
 from skills.touch_config import TouchConfig
 
@@ -42,6 +44,15 @@ Mat = NDArray[np.float64]
 _ABOVE = 0.04
 #: m/s of the lines between the touches
 _LINE_SPEED = 0.1
+#: the descent to a touch's start arrives once the hand is this close to it (m) and the arm
+#: still: its hold's integral takes out what the joints' friction leaves (without it, seen
+#: 1.2-5.2 mm in the `real` cell), so that every probe starts where it was planned
+_START_ARRIVED = 0.001
+#: a descent that has not come this close (m) within the hold's wait was held on the way (a
+#: joint at its limit) and its probe would start from where it stopped: the touch is skipped.
+#: Seeds 6003 and 6037 (`real`), joint 7 and joint 4 at their limits, had ended 12 and 15 mm
+#: short and touched in the air and over the housing's edge (1.2 deg and 5.7 mm in the fit)
+_START_TOLERANCE = 0.003
 
 BELIEF_PORT = PortInformation(
     data_type=BoardBelief,
@@ -88,10 +99,14 @@ def publish(skill: Skill, before: BoardBelief, after: BoardBelief, what: str) ->
     )
 
 
-def _line_done(skill: Skill, c: CartesianLineController) -> bool:
+def _line_done(skill: Skill, c: CartesianLineController, within: float | None = None) -> bool:
+    """The line's set point has arrived and the arm is still (and, with ``within``, the hand
+    that close to the set point, m), or ``cartesian.hold_wait_s`` has passed since."""
     if not c.done:
         return False
-    return skill.settled() or c.t - c.duration >= skill.ctx.motion.cartesian.hold_wait_s
+    if c.t - c.duration >= skill.ctx.motion.cartesian.hold_wait_s:
+        return True
+    return skill.settled() and (within is None or c.position_error() <= within)
 
 
 def _guarded(skill: Skill, goal: Mat) -> GuardedLineController:
@@ -298,7 +313,7 @@ class RefineBoard(JointMotion):
                             state.q,
                             self.ctx.motion.ik,
                             rng=np.random.default_rng(round(state.t * 1000)),
-                            accept=lambda q: not checker.in_collision(q, state.gripper_width),
+                            accept=lambda q, touch=touch: self._can_touch(q, touch, checker),
                         ).q
                 except IkError as exc:
                     reasons.append(str(exc))
@@ -315,6 +330,17 @@ class RefineBoard(JointMotion):
             self.event(f"{name}: out of reach, skipped ({'; '.join(reasons)})")
         self._phase = "done"
 
+    def _can_touch(self, q: Mat, touch: _Touch, checker: CollisionChecker) -> bool:
+        """``q`` above the touch is clear of collisions, and the touch's lines from it (down
+        to its start, then on past the expected contact to its end) keep every joint inside
+        its limits by the margin the approaches keep."""
+        width = self.ctx.robot.state().gripper_width
+        if checker.in_collision(q, width):
+            return False
+        return line_in_limits(
+            self.ctx.model, q, [touch.start, touch.end], APPROACH_LIMIT_MARGIN_RAD, width
+        )
+
     def _back_off(self) -> None:
         """After a touch: an edge's back out to where it started, a surface's straight up."""
         if self._touch.config.kind == "surface":
@@ -324,12 +350,16 @@ class RefineBoard(JointMotion):
             self._phase = "retreat"
             self._line(self._touch.start)
 
-    def _line(self, goal: Mat) -> None:
+    def _line(self, goal: Mat, hold: bool = False) -> None:
+        """A line to ``goal``; ``hold``: with the hold's integral at its end (motion.yaml)."""
+        cartesian = self.ctx.motion.cartesian
         self.controller = CartesianLineController(
             self.ctx.model,
             goal,
             speed=_LINE_SPEED,
             previous_user_torque=self.previous_user_torque(),
+            hold_integral_rate=cartesian.hold_integral_rate if hold else 0.0,
+            hold_integral_limit=cartesian.hold_integral_limit,
         )
         self.set_controller(self.controller)
 
@@ -365,9 +395,19 @@ class RefineBoard(JointMotion):
         if phase == "approach":
             if super().step() == Status.SUCCESS:
                 self._phase = "descend"
-                self._line(self._touch.start)
+                self._line(self._touch.start, hold=True)
         elif phase == "descend":
-            if _line_done(self, self.controller):
+            if _line_done(self, self.controller, within=_START_ARRIVED):
+                short = float(np.linalg.norm(self.hand_pose()[:3, 3] - self._touch.start[:3, 3]))
+                if short > _START_TOLERANCE:
+                    self._missed.append(self._touch.name)
+                    self.event(
+                        f"{self._touch.name}: the arm stopped {short * 1e3:.1f} mm from the "
+                        "touch's start (held on the way), skipped"
+                    )
+                    self._phase = "lift"
+                    self._line(self._touch.above)
+                    return Status.RUNNING
                 self._phase = "probe"
                 self._touch_expected = self.ctx.touch.clearance
                 self.controller = _guarded(self, self._touch.end)

@@ -79,3 +79,18 @@ def test_refine_board_recovers_a_camera_error_of_several_millimetres() -> None:
     assert board.trans_error_mm is not None and board.trans_error_mm < 1.0
     assert board.rot_error_deg is not None and board.rot_error_deg < 0.25
     assert [u.who for u in board.updates] == ["locate board", "refine by touch"]
+
+
+def test_no_touch_starts_where_the_arm_was_stopped_on_its_way() -> None:
+    # seed 6037 of the real profile: the camera's estimate 0.5 mm off; the configuration by IK
+    # above the touch "edge -x right" had the elbow 0.007 rad from its limit when the line
+    # down to the touch's start stopped 15 mm short, and the probe slid over the housing's
+    # edge (the fit 5.7 mm and 3.1 deg off). A touch is now planned only where its lines stay
+    # in reach, and one whose descent stops short is skipped.
+    faults = draw_faults(load_fault_profile("real"), 6037)
+    tree = TREES_DIR / "tasks" / "localize.yaml"
+    report = run_tree(tree, RunOptions(seed=6037, quiet=True, faults=faults, profile="real"))
+    board = report.board
+    assert report.status == "SUCCESS", report.failure
+    assert board.trans_error_mm is not None and board.trans_error_mm < 1.0
+    assert board.rot_error_deg is not None and board.rot_error_deg < 0.3
