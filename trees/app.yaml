@@ -70,9 +70,10 @@ trees:
         name: ${cell} to ${hole}
         children:
           - subtree: {tree: pick_cell, name: pick, params: {cell: "${cell}", turns: "${turns}"}}
+          - UpdateWorld: {name: cell in hand, params: {add: [cell_in_hand]}}
           - subtree: {tree: insert_cell_once, name: insert, params: {hole: "${hole}"}}
           - GripperMove: {name: release, params: {width: 0.03, speed: 0.1}}
-          - UpdateWorld: {name: cell stored, params: {add: ["cell_in_${hole}"]}}
+          - UpdateWorld: {name: cell stored, params: {add: ["cell_in_${hole}"], remove: [cell_in_hand]}}
           - MoveLinear: {name: retreat, params: {axis: z, frame: board, distance: 0.06,
                                                  speed: 0.25, acceleration: 2.0, settle: false}}
   app_batteries:

@@ -57,6 +57,10 @@ trees:
                     children:
                       - subtree: {tree: relocalize}
                       - subtree: {tree: "${pick}", name: pick, params: {cell: "${cell}", turns: "${turns}"}}
+          # the planner keeps the held cell (50.5 mm, 42.5 mm below the pads' centre) out of
+          # the board: unattached, a planned pre-insertion dragged seed 0's across the battery
+          # box and out of the fingers
+          - UpdateWorld: {name: cell in hand, params: {add: [cell_in_hand]}}
           - selector:
               name: insert ${cell}
               children:
@@ -69,7 +73,7 @@ trees:
           # the fingers centre the cell along their closing axis (the task's y)
           - ObserveFeature: {name: hole seen, params: {task: "${hole}", axes: [y], sigma: 0.0005}}
           - GripperMove: {name: release, params: {width: 0.03, speed: 0.1}}
-          - UpdateWorld: {name: cell stored, params: {add: ["cell_in_${hole}"]}}
+          - UpdateWorld: {name: cell stored, params: {add: ["cell_in_${hole}"], remove: [cell_in_hand]}}
           - MoveLinear: {name: retreat, params: {axis: z, frame: board, distance: "${retreat}",
                                                  speed: 0.25, acceleration: 2.0, settle: false}}
   pick_cell:
@@ -102,12 +106,16 @@ trees:
           sequence:
             name: attempt
             children:
+              # planned: the half-turned grip swings the hand across the open lid's top edge
+              # on a straight joint-space segment (and knocks the lid shut). 13 mm higher than
+              # the insertion's start: there the held cell clears the housing's 10 mm padding
+              # (motion.yaml planner.obstacle_padding), which refuses the start itself
               - MoveToTaskPose:
-                  name: pre-insertion
+                  name: over hole
                   ports: {offset: "{cell_offset}"}
-                  # planned: the half-turned grip swings the hand across the open lid's
-                  # top edge on a straight joint-space segment (and knocks the lid shut)
-                  params: {task: "${hole}", height: 0.032, symmetric: true}
+                  params: {task: "${hole}", height: 0.045, symmetric: true}
+              - MoveLinear: {name: pre-insertion, params: {axis: z, frame: board,
+                                                          distance: -0.013, speed: 0.05}}
               # a light spiral on the hole's rim until the cell drops in (a cell shifts in
               # the grip: a wider search); the cell's end meets the rim 5.8-9.5 mm below the
               # start (a rest shallower than 2 mm is the cell in the air)
