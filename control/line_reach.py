@@ -36,10 +36,9 @@ END_TOLERANCE_M = 0.001
 END_TOLERANCE_RAD = math.radians(0.5)
 
 
-def _error(T: Mat, p_ref: Vec, R_ref: Mat) -> Vec:
+def _error(p: Vec, R: Mat, p_ref: Vec, R_ref: Mat) -> Vec:
     """The controller's pose error: position, and rotation in the base frame."""
-    R = T[:3, :3]
-    return np.concatenate((p_ref - T[:3, 3], R @ pin.log3(R.T @ R_ref)))
+    return np.concatenate((p_ref - p, R @ pin.log3(R.T @ R_ref)))
 
 
 def line_in_limits(
@@ -55,11 +54,11 @@ def line_in_limits(
     """
     q = np.asarray(q0, dtype=float).copy()
     posture = q.copy()
-    T = model.fk(q, width)
     zeros = np.zeros_like(q)
     eye = np.eye(len(q))
+    dyn = model.dynamics(q, zeros, width)  # the pose and Jacobian at q, in one pass
     for goal in goals:
-        p0, R0 = T[:3, 3].copy(), T[:3, :3].copy()
+        p0, R0 = dyn.p.copy(), dyn.R.copy()
         dp = goal[:3, 3] - p0
         w = pin.log3(R0.T @ goal[:3, :3])
         n = max(1, math.ceil(max(np.linalg.norm(dp) / STEP_M, np.linalg.norm(w) / STEP_RAD)))
@@ -67,16 +66,16 @@ def line_in_limits(
             s = i / n
             p_ref, R_ref = p0 + s * dp, R0 @ pin.exp3(s * w)
             for _ in range(_ITERATIONS):
-                J = model.dynamics(q, zeros, width).J
-                e = _error(T, p_ref, R_ref)
+                J = dyn.J
                 J_pinv = J.T @ np.linalg.inv(J @ J.T + _DAMPING * np.eye(6))
+                e = _error(dyn.p, dyn.R, p_ref, R_ref)
                 q = q + J_pinv @ e + _POSTURE_GAIN * (eye - J_pinv @ J) @ (posture - q)
-                T = model.fk(q, width)
+                dyn = model.dynamics(q, zeros, width)
             if not model.within_limits(q, margin):
                 return False
     if not goals:
         return model.within_limits(q, margin)
-    e = _error(T, goals[-1][:3, 3], goals[-1][:3, :3])
+    e = _error(dyn.p, dyn.R, goals[-1][:3, 3], goals[-1][:3, :3])
     return bool(
         np.linalg.norm(e[:3]) <= END_TOLERANCE_M and np.linalg.norm(e[3:]) <= END_TOLERANCE_RAD
     )
