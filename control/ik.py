@@ -22,7 +22,11 @@ The iteration measures its errors in plain Python (``math.hypot``), not with
 that lets go of the GIL and takes it back every few microseconds starves a thread that waits
 for it (CPython gives the lock to a waiter only when no switch happened during its wait). A
 1 kHz control thread beside an IK solve got the GIL 10-60 times per second that way
-(benchmarks/franka_loop.py, tests/control/test_gil_share.py).
+(benchmarks/franka_loop.py, tests/control/test_gil_share.py). For the same reason its products
+are ``@`` (numpy's matmul, which keeps the GIL at these sizes), not ``ndarray.dot`` (which lets
+go of it around its BLAS call): with ``dot`` the 1 kHz thread beside a solve ran at 125-145 Hz
+on numpy 2.4.6, with ``@`` at 1160-1170 Hz (a bare loop: 1180); the products are bit for bit
+the same (150 goals: the same solutions and iterations).
 """
 
 from __future__ import annotations
@@ -87,10 +91,10 @@ def _solve_from(
         if e_pos < p.position_tolerance and e_rot < p.rotation_tolerance:
             return IkSolution(q[:N_ARM].copy(), e_pos, e_rot, it)
         J = pin.computeFrameJacobian(m, d, q, fid, pin.LOCAL)[:, :N_ARM]
-        J = (-pin.Jlog6(iMd.inverse())).dot(J)
+        J = -pin.Jlog6(iMd.inverse()) @ J
         # Levenberg-Marquardt-like damping grows with the error (robust far from the goal).
-        A = J.dot(J.T) + (lam + 1e-3 * float(err.dot(err))) * eye6
-        dq = -solve_vector(A, err).dot(J)  # -J^T A^-1 err
+        A = J @ J.T + (lam + 1e-3 * float(err @ err)) * eye6
+        dq = -(solve_vector(A, err) @ J)  # -J^T A^-1 err
         step = min(1.0, 0.5 / max(max(map(abs, dq.tolist())), 1e-12))  # at most 0.5 rad a step
         q_next = np.minimum(np.maximum(q[:N_ARM] + step * dq, lo), hi)  # np.clip's result
         moved = max(map(abs, (q_next - q[:N_ARM]).tolist()))
