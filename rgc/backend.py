@@ -10,7 +10,7 @@ hardware backend) implements the same protocol.
 from __future__ import annotations
 
 import dataclasses
-from typing import TYPE_CHECKING, Protocol
+from typing import TYPE_CHECKING, Any, Protocol
 
 import numpy as np
 from numpy.typing import NDArray
@@ -51,6 +51,11 @@ class Cell(Protocol):
         """``base_T_board`` as it really is, for the report only; None where unknown."""
         ...
 
+    def board_placement(self) -> dict[str, Any] | None:
+        """How the board was put (``sim.placement.run_placement``), for the report only; None
+        where unknown (a real cell)."""
+        ...
+
     def close(self) -> None: ...
 
 
@@ -66,7 +71,7 @@ class SimCell:
 
     def __init__(self, seed: int, faults: Faults | None = None, placement: str = "random") -> None:
         # the simulator only here: nothing else in rgc needs it
-        from sim.placement import placed_config
+        from sim.placement import placed_config, run_placement
         from sim.scene import load_world_config
         from sim.world import World
 
@@ -94,6 +99,7 @@ class SimCell:
             config, ee_T_cam, calibrated_camera=calibrated
         )
         self.overhead = config.overhead.T
+        self._placement = run_placement(placement, seed)
 
     @property
     def time(self) -> float:
@@ -104,6 +110,9 @@ class SimCell:
 
     def true_board_pose(self) -> NDArray[np.float64]:
         return self.world.truth.base_T_board
+
+    def board_placement(self) -> dict[str, Any]:
+        return self._placement
 
     def close(self) -> None:
         self.world.close()

@@ -72,6 +72,9 @@ class HardwareCell:
     def true_board_pose(self) -> None:
         return None
 
+    def board_placement(self) -> None:
+        return None
+
     def close(self) -> None:
         """Brakes, prints the 1 kHz loop's figures over the run's last two minutes, and
         disconnects."""

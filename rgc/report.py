@@ -237,6 +237,9 @@ class RunReport:
         failure: where and why the run failed; None when it succeeded.
         compute: the wall time the skills spent in detection, IK and planning.
         profile: the fault profile's name and the values this seed drew.
+        placement: how the board was put (``sim.placement.run_placement``: ``random``,
+            ``taught``, or ``replaced`` with the person's error this seed drew); None where
+            unknown (a real cell, a run that crashed before it had a world).
         commit: the source commit that ran (``-dirty`` with uncommitted changes), or None.
         traceback: a crash outside the tree, for the bench's failure list, or None.
     """
@@ -252,6 +255,7 @@ class RunReport:
     failure: Failure | None
     compute: ComputeReport = field(default_factory=ComputeReport)
     profile: dict[str, Any] = field(default_factory=lambda: {"name": "shipped", "values": {}})
+    placement: dict[str, Any] | None = None
     commit: str | None = None
     traceback: str | None = None
 
@@ -276,6 +280,7 @@ class RunReport:
             "compute_time_s": self.compute.total_s,
             "compute": self.compute.to_json(),
             "profile": self.profile,
+            "placement": self.placement,
             "commit": self.commit,
         }
         if self.traceback is not None:

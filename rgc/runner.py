@@ -172,6 +172,7 @@ def _run(
             "name": options.profile,
             "values": {} if options.faults is None else options.faults.as_dict(),
         },
+        placement=cell.board_placement(),
         commit=source_commit(),
     )
     for listener in options.listeners:

@@ -90,6 +90,20 @@ def placed_config(
     return dataclasses.replace(base, cell=dataclasses.replace(base.cell, placement=region))
 
 
+def run_placement(placement: str, seed: int, app: AppBaseline | None = None) -> dict[str, Any]:
+    """How run ``seed``'s board was put, for its report (JSON-ready): the placement's name and,
+    for ``replaced``, the person's error this seed drew (mm, deg)."""
+    out: dict[str, Any] = {"name": check_placement(placement)}
+    if placement == "replaced":
+        e = person_error(seed, app or load_app_baseline())
+        out["person_error"] = {
+            "dx_mm": round(e.dx * 1e3, 3),
+            "dy_mm": round(e.dy * 1e3, 3),
+            "dyaw_deg": round(e.dyaw_deg, 4),
+        }
+    return out
+
+
 def describe(placement: str, app: AppBaseline | None = None) -> dict[str, Any]:
     """The placement for a bench's summary (JSON-ready): its name, a phrase, and for the
     taught ones the taught pose and the person's half-ranges."""

@@ -281,10 +281,22 @@ def _failures(f: dict[str, Any]) -> list[str]:
         return [*out, "None."]
     out += ["| skill | runs |", "|---|---|"]
     out += [f"| {skill} | {count} |" for skill, count in f["by_skill"].items()]
-    out += ["", "| seed | skill | reason | judge points |", "|---|---|---|---|"]
+    # a board put back by a person (placement replaced): where the person put it
+    placed = any(r.get("person_error") for r in f["runs"])
+    head = "| seed | skill | reason | judge points |" + (" board put back |" if placed else "")
+    out += ["", head, "|---|---|---|---|" + ("---|" if placed else "")]
     for r in f["runs"]:
         reason = r["reason"].replace("|", "\\|").replace("\n", " ")
         if len(reason) > 160:
             reason = reason[:157] + "..."
-        out.append(f"| {r['seed']} | {r['skill'] or DASH} | {reason} | {r['points']} |")
+        row = f"| {r['seed']} | {r['skill'] or DASH} | {reason} | {r['points']} |"
+        if placed:
+            row += f" {_person_error(r.get('person_error'))} |"
+        out.append(row)
     return out
+
+
+def _person_error(e: dict[str, float] | None) -> str:
+    if not e:
+        return DASH
+    return f"x {e['dx_mm']:+.1f} mm, y {e['dy_mm']:+.1f} mm, yaw {e['dyaw_deg']:+.2f} deg"

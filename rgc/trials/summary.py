@@ -259,6 +259,7 @@ def failures(reports: Sequence[Report]) -> dict[str, Any]:
             "skill": r.failure.skill if r.failure else "",
             "reason": r.failure.reason if r.failure else "",
             "points": r.judge.points,
+            "person_error": (r.placement or {}).get("person_error"),
         }
         for r in failed
     ]

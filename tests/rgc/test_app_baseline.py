@@ -16,7 +16,14 @@ from configs.errors import ConfigError, InputError
 from control.transforms import pose_xyz_yaw
 from rgc.cli import main
 from rgc.trials import BenchSettings, run_bench
-from sim.placement import PLACEMENTS, person_error, placed_config, placement_region
+from rgc.trials.markdown import _failures
+from sim.placement import (
+    PLACEMENTS,
+    person_error,
+    placed_config,
+    placement_region,
+    run_placement,
+)
 from sim.scene import load_world_config
 from sim.world import World
 from trees.paths import TREES_DIR
@@ -33,6 +40,7 @@ def test_the_app_tree_solves_a_board_at_its_taught_pose(tmp_path: Path) -> None:
     results = json.loads((out / "results.json").read_text())
     (run,) = results["runs"]
     assert code == 0 and run["status"] == "SUCCESS", run["failure"]
+    assert run["placement"] == {"name": "taught"}
     judge = run["judge"]
     assert judge["started"] and judge["stopped"] and judge["points"] == 20
     assert all(t is not None for t in judge["events"].values())
@@ -92,6 +100,30 @@ def test_the_world_stands_the_board_where_the_person_put_it_and_draws_the_rest_a
     np.testing.assert_allclose(got["placed"], expected, atol=1e-12)
     assert got["same_rng"]
     assert not np.allclose(got["drawn"], expected, atol=1e-3)
+    # the run's report says where the person put it (what summary.md's failures show)
+    board_x, board_y = got["placed"][:2, 3] - np.asarray(app.taught.xyz[:2])
+    record = run_placement("replaced", seed, app)
+    assert record["name"] == "replaced"
+    assert record["person_error"]["dx_mm"] == pytest.approx(board_x * 1e3, abs=1e-3)
+    assert record["person_error"]["dy_mm"] == pytest.approx(board_y * 1e3, abs=1e-3)
+    assert run_placement("random", seed, app) == {"name": "random"}
+
+
+def test_summary_md_lists_where_a_failed_run_s_board_was_put_back() -> None:
+    runs = [
+        {
+            "seed": 9401,
+            "skill": "turn key",
+            "reason": "timed out",
+            "points": 5,
+            "person_error": {"dx_mm": 2.81, "dy_mm": -2.79, "dyaw_deg": 0.4123},
+        },
+    ]
+    lines = _failures({"runs": runs, "by_skill": {"turn key": 1}})
+    assert "| seed | skill | reason | judge points | board put back |" in lines
+    assert "| 9401 | turn key | timed out | 5 | x +2.8 mm, y -2.8 mm, yaw +0.41 deg |" in lines
+    runs[0]["person_error"] = None  # a board drawn at random: no column
+    assert "| seed | skill | reason | judge points |" in _failures({"runs": runs, "by_skill": {}})
 
 
 def test_bad_placements_are_refused_with_one_line(tmp_path: Path, capsys) -> None:
