@@ -110,6 +110,23 @@ def _add_tree_arg(p: argparse.ArgumentParser) -> None:
         help="YAML or BehaviorTree.CPP XML tree; rgc:NAME is a shipped one (default: "
         "rgc:taskboard.yaml)",
     )
+    p.add_argument(
+        "--tree",
+        dest="tree_option",
+        metavar="TREE",
+        default=None,
+        help="the tree, as an option instead of the positional TREE",
+    )
+
+
+def _tree_option(parser: argparse.ArgumentParser, args: argparse.Namespace) -> None:
+    """``--tree`` into ``args.tree``; both, naming two trees, is a usage error."""
+    option = getattr(args, "tree_option", None)
+    if option is None:
+        return
+    if args.tree is not None and args.tree != option:
+        parser.error(f"two trees given: TREE {args.tree!r} and --tree {option!r}")
+    args.tree = option
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -311,6 +328,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the `rgc` console script; returns the exit status."""
     parser = build_parser()
     args = parser.parse_args(argv)
+    _tree_option(parser, args)
     handler: Handler = args.handler
     try:
         return handler(args)

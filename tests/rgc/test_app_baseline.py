@@ -145,3 +145,24 @@ def test_bad_placements_are_refused_with_one_line(tmp_path: Path, capsys) -> Non
     bad.write_text("taught: {xyz: [0.5, 0.0, -0.01]}\n")
     with pytest.raises(ConfigError, match="above the table"):
         load_app_baseline(bad)
+
+
+def test_the_tree_may_be_given_as_an_option_too(tmp_path: Path, capsys) -> None:
+    """``rgc bench --tree <app tree>`` (the issue's spelling) is ``rgc bench <app tree>``; two
+    different trees are a one-line usage error."""
+    from rgc.cli import _tree_option, build_parser
+
+    parser = build_parser()
+    for command in ("bench", "run"):
+        extra = ["--runs", "1"] if command == "bench" else []
+        args = parser.parse_args([command, "--tree", "rgc:app.yaml", *extra])
+        _tree_option(parser, args)
+        assert args.tree == "rgc:app.yaml"
+    missing = tmp_path / "nope.yaml"
+    assert main(["run", "--tree", str(missing), "--quiet"]) == 2
+    assert f"{missing}: no such tree file" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as info:
+        main(["bench", "rgc:taskboard.yaml", "--tree", "rgc:app.yaml", "--runs", "1"])
+    assert info.value.code == 2
+    err = capsys.readouterr().err.strip()
+    assert "two trees given" in err and len(err.splitlines()) == 1
