@@ -52,6 +52,39 @@ class RobotFault(RgcError):
     """The robot refused a command (like libfranka's reflexes): non-finite torques."""
 
 
+class SimulationUnstable(RgcError):
+    """The physics diverged (MuJoCo's bad position, velocity or acceleration warning) and
+    MuJoCo reset the world to its initial state: the run cannot go on from there (nothing it
+    did would still stand)."""
+
+
+_DIVERGED = (
+    mujoco.mjtWarning.mjWARN_BADQACC,
+    mujoco.mjtWarning.mjWARN_BADQVEL,
+    mujoco.mjtWarning.mjWARN_BADQPOS,
+)
+
+
+def _instability(model: mujoco.MjModel, data: mujoco.MjData, t: float) -> str:
+    """What diverged, for the one-line error: the joint of MuJoCo's divergence warning."""
+    joint, where = -1, ""
+    for warning in _DIVERGED:
+        if data.warning[warning].number > 0:
+            index = int(data.warning[warning].lastinfo)  # a qpos address for BADQPOS, else a dof
+            if warning == mujoco.mjtWarning.mjWARN_BADQPOS:
+                joint = int(np.searchsorted(model.jnt_qposadr, index, side="right")) - 1
+            elif 0 <= index < model.nv:
+                joint = int(model.dof_jntid[index])
+            break
+    if 0 <= joint < model.njnt:
+        name = model.joint(joint).name or f"joint {joint}"
+        where = f" at {name} (body {model.body(int(model.jnt_bodyid[joint])).name})"
+    return (
+        f"the simulation went unstable{where} at t = {t:.3f} s: MuJoCo reset the world to its "
+        "initial state, so the run stops here"
+    )
+
+
 @dataclass(frozen=True)
 class RobotMemory:
     """What SimRobot carries from one cycle to the next, besides the physics.
@@ -199,7 +232,11 @@ class SimRobot:
         ctrl = self._ctrl
         ctrl[self._ai] = self._lag(tau)
         ctrl[self._finger_act] = w.gripper.update(TIMESTEP)
+        t = d.time
         mujoco.mj_step(w.model, d)
+        if d.time < t:  # a bad acceleration made MuJoCo reset the world (its clock to 0)
+            self.set_controller(None)
+            raise SimulationUnstable(_instability(w.model, d, t))
         self._cycles += 1
         self._draw_noise()
         if w.sensors is not None and self._cycles % JUDGE_EVERY == 0:

@@ -225,6 +225,7 @@ class Skill(PortsMixin, py_trees.behaviour.Behaviour):
     def set_controller(self, controller: Controller | None) -> None:
         """Run ``controller`` on the robot from the next 1 kHz cycle (None: brakes)."""
         self.ctx.robot.set_controller(controller)
+        self.ctx.controller = controller
         self.ctx.hooks.controller(self.name, self.ctx.now(), controller)
 
     def hand_pose(self) -> NDArray[np.float64]:

@@ -14,7 +14,7 @@ from numpy.typing import NDArray
 from configs.app_baseline import AppBaseline, load_app_baseline
 from configs.errors import InputError
 from control.environment import EnvironmentConfig, load_environment
-from control.interfaces import Gripper, Robot
+from control.interfaces import Controller, Gripper, Robot
 from control.model import RobotModel
 from control.motion_config import MotionConfig, load_motion_config
 from control.pcac_config import PcacParams, load_pcac_config
@@ -79,6 +79,9 @@ class SkillContext:
             and attached shapes); at first those of environment.yaml with ``active: true``,
             then as ``update_world`` (the UpdateWorld skill) changes it. Planning keeps out of
             these.
+        controller: the controller the last skill set on the robot, which runs until the
+            next one is set (None: the brakes); a motion that follows may start from where
+            it holds the hand (``skills.motion.held_set_point``).
     """
 
     robot: Robot
@@ -96,6 +99,7 @@ class SkillContext:
     hooks: RunHooks = field(default_factory=RunHooks)
     records: dict[str, SkillRecord] = field(default_factory=dict)
     world: frozenset[str] = field(init=False)
+    controller: Controller | None = field(default=None, init=False)
     _planners: dict[tuple[bytes, frozenset[str]], Planner] = field(default_factory=dict)
 
     def __post_init__(self) -> None:

@@ -58,6 +58,11 @@ class JointMotion(Skill):
         self.set_controller(self.jtc)
 
     def step(self) -> Status:
+        if self.jtc.done and not getattr(self.params, "settle", True):
+            # a line from this motion's set point follows (MoveLinear start: set_point): it
+            # takes the hand the rest of the way, so the trajectory played and the hand within
+            # the goal's tolerance is arrived
+            return Status.SUCCESS if self.postcondition() is None else Status.RUNNING
         # settled: the trajectory played, the arm still and the hand on the trajectory's
         # final set point (a following contact skill starts its impedance where the hand is,
         # so it must be there)

@@ -9,12 +9,14 @@ from dataclasses import dataclass
 from typing import Literal
 
 import numpy as np
+from numpy.typing import NDArray
 from py_trees.common import Status
 from py_trees.ports import PortInformation
 
 from configs.schema import param
 from control.cartesian import CartesianArcController, CartesianLineController
 from control.ik import IkError, solve_ik
+from control.joint_controller import JointTrajectoryController
 from control.transforms import make_T, rot_z, rotation_angle
 from skills.base import Skill, SkillFailure, SkillParams, as_pose, timeout_field
 from skills.context import SkillConfigs
@@ -41,6 +43,18 @@ def stop_learning(skill: Skill) -> None:
     controller = getattr(skill, "controller", None)
     if controller is not None:
         controller.integrating = False
+
+
+def held_set_point(skill: Skill) -> NDArray[np.float64] | None:
+    """``base_T_ee`` where the controller that runs holds the hand: a joint trajectory's end
+    once it has played, a line's or arc's end once its profile has; None for any other (a
+    contact skill's, the brakes)."""
+    c = skill.ctx.controller
+    if isinstance(c, JointTrajectoryController) and c.done:
+        return skill.ctx.model.fk(c.trajectory.q[-1], skill.ctx.robot.state().gripper_width)
+    if isinstance(c, CartesianLineController) and c.done:
+        return c.goal.copy()
+    return None
 
 
 def arrived(skill: Skill, c: CartesianLineController) -> bool:
@@ -110,6 +124,14 @@ class MoveToTaskPoseParams(SkillParams):
         "current",
         doc="the arm configuration the IK solution should be nearest: the present one, or the "
         "home posture (a task then starts the same way whatever came before it)",
+    )
+    settle: bool = param(
+        True,
+        doc="arrive only once the arm is still and the hand within 0.2 mm and 0.1 deg of the "
+        "trajectory's end (0.2-0.4 s after it, joint 7's friction lag); false: once the "
+        "trajectory has played and the hand is within the goal's 1 mm and 0.5 deg (0-0.05 s "
+        "after it), for a motion that a line from its set point follows (MoveLinear start: "
+        "set_point), which takes the hand the rest of the way",
     )
     timeout_s: float = timeout_field(30.0)
 
@@ -299,6 +321,14 @@ class MoveLinearParams(SkillParams):
         "arm is (after a 0.25 m/s retreat the wrist still turns at 0.08 rad/s, and stilling "
         "it took 0.2 s of the line's 0.75 s)",
     )
+    start: Literal["hand", "set_point"] = param(
+        "hand",
+        doc="where the line's distance is measured from: the hand as the encoders have it, or "
+        "where the motion before it holds the hand (a joint motion's end once played, a line's "
+        "end): the line then also takes out that motion's last error (a MoveToTaskPose with "
+        "settle: false need not wait for it); the hand where the controller that runs has no "
+        "set point",
+    )
     timeout_s: float = timeout_field(10.0)
 
     def __post_init__(self) -> None:
@@ -320,6 +350,12 @@ class MoveLinear(Skill):
     def start(self) -> None:
         p = self.params
         T = self.hand_pose()
+        if p.start == "set_point":
+            held = held_set_point(self)
+            if held is None:
+                self.event("no set point held: the line starts from the hand")
+            else:
+                T = held
         if p.frame == "board":
             board = self.optional_input("board_pose")
             if board is None:

@@ -8,7 +8,9 @@
 # - the hand stops 4-5 cm above the plug and the cells instead of 6-8 cm (the key's and the
 #   buttons' approaches stay: 4 cm above the key is inside the planner's keep-out box around
 #   its holder, and 3 cm above a button a line was blocked 6 mm short), and backs off 4 cm after
-#   a task instead of 5-6 cm (the pads are 22 mm tall; the key's bow stands 24 mm).
+#   a task instead of 5-6 cm (the pads are 22 mm tall; the key's bow stands 24 mm);
+# - as in the tasks' own picks of the plug and the cells, a motion over the part ends as it has
+#   played (settle: false) and the line down starts from its set point (start: set_point).
 # The tasks are taskboard.yaml's subtrees, given these picks and retreats; the insertions
 # (Algorithm 1), the lid and the localization are theirs unchanged. The default tree stays
 # taskboard.yaml: `rgc bench rgc:taskboard_fast.yaml` compares the two.
@@ -81,9 +83,11 @@ trees:
                 - GripperMove: {name: open, params: {width: 0.03, speed: 0.1}}
                 - MoveToTaskPose:
                     name: over plug
-                    params: {task: "${from}", height: 0.04, symmetric: true, nearest: home}
+                    params: {task: "${from}", height: 0.04, symmetric: true, nearest: home,
+                             settle: false}
           - MoveLinear: {name: down to plug, params: {axis: z, frame: board, distance: -0.04,
-                                                      speed: 0.12, acceleration: 1.0}}
+                                                      speed: 0.12, acceleration: 1.0,
+                                                      start: set_point}}
           - Grasp: {name: grasp plug, params: {width: 0.012, force: 60.0, eps: 0.002}}
           - PullOut: {name: pull plug, params: {distance: 0.02}}
           - MoveLinear: {name: lift plug, params: {axis: z, frame: board, distance: 0.04,
@@ -101,9 +105,10 @@ trees:
                 - MoveToTaskPose:
                     name: over cell
                     params: {task: "${cell}", height: 0.05, turns_deg: "${turns}", symmetric: true,
-                             symmetric_policy: fallback}
+                             symmetric_policy: fallback, settle: false}
           - MoveLinear: {name: down to cell, params: {axis: z, frame: board, distance: -0.05,
-                                                      speed: 0.12, acceleration: 1.0}}
+                                                      speed: 0.12, acceleration: 1.0,
+                                                      start: set_point}}
           - Grasp: {name: grasp cell, params: {width: 0.0145, force: 30.0, eps: 0.002}}
           - PullOut: {name: pull cell, params: {distance: 0.03, force: 10.0}}
           - MoveLinear: {name: lift cell, params: {axis: z, frame: board, distance: 0.03,

@@ -9,7 +9,7 @@ import pytest
 from configs.errors import InputError
 from control.interfaces import RobotState
 from sim.physics import set_contact_group
-from sim.world import RobotFault, World
+from sim.world import RobotFault, SimulationUnstable, World
 
 CELL_RADIUS, CELL_HALF_LENGTH, CELL_MASS = 0.00725, 0.02525, 0.023  # an AA cell, m and kg
 
@@ -53,6 +53,19 @@ def test_non_finite_torques_never_reach_the_robot(world: World, bad: float) -> N
         world.robot.step(0.01)
     assert world.robot.brakes_engaged
     assert np.all(np.isfinite(world.data.qpos))
+
+
+def test_a_diverging_simulation_stops_the_run_naming_the_joint() -> None:
+    """A joint whose acceleration is no longer finite: MuJoCo resets the world to its initial
+    state (its clock to 0); the robot stops with the joint's name instead of running on."""
+    w = World(seed=0, with_board=False)
+    w.robot.step(0.05)
+    t = w.time
+    w.data.qvel[w.robot._vadr[3]] = np.inf  # joint 4 diverges
+    with pytest.raises(SimulationUnstable, match=r"unstable at panda_joint4 .* reset the world"):
+        w.robot.step(0.01)
+    assert w.robot.brakes_engaged and w.time < t  # it was reset: nothing it did still stands
+    w.close()
 
 
 def _cell_on_a_lift(spec: mujoco.MjSpec) -> None:

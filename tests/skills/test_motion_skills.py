@@ -234,6 +234,54 @@ def test_a_line_without_settle_arrives_with_the_arm_still_moving(model, configs,
     assert status == (Status.RUNNING if settle else Status.SUCCESS)
 
 
+@pytest.mark.parametrize("settle", [True, False])
+def test_a_task_pose_motion_without_settle_ends_once_played_and_within_the_goal(
+    model, configs, settle
+) -> None:
+    """The trajectory played, the hand 0.6 mm short of its end and joint 7 still turning (its
+    friction lag): with settle the motion waits for the arm; without, the hand is within the
+    goal's 1 mm and 0.5 deg, and a line from the set point takes it the rest of the way."""
+    cell = make_cell(model, configs)
+    node = _to_task(cell, task="key", height=0.06, planned=False, settle=settle)
+    node.tick_once()
+    jtc = _jtc(cell)
+    goal_q = jtc.trajectory.q[-1]
+    T_end = model.fk(goal_q)
+    short = T_end.copy()
+    short[:3, 3] -= 0.0006 * BOARD[:3, 2]
+    q_short = solve_ik(model, short, goal_q, configs.motion.ik).q
+
+    def lagging(robot) -> None:
+        if jtc.t >= jtc.trajectory.duration:
+            robot.q, robot.dq = q_short.copy(), np.array([0.0] * 6 + [0.05])
+        else:
+            follow_joint_trajectory(robot)
+
+    cell.robot.motion = lagging
+    ticks = int(jtc.trajectory.duration / 0.01) + 20
+    assert tick(node, cell.robot, max_ticks=ticks) == (Status.RUNNING if settle else Status.SUCCESS)
+
+    # the line from the set point: its distance measured from the trajectory's end, not the hand
+    line = _line(cell, board=BOARD, axis="z", distance=-0.06, start="set_point")
+    line.tick_once()
+    expected = T_end.copy()
+    expected[:3, 3] -= 0.06 * BOARD[:3, 2]
+    np.testing.assert_allclose(line.goal_pose, expected, atol=1e-12)
+    from_hand = MoveLinear("from the hand", cell.ctx, axis="z", distance=-0.06)
+    from_hand.setup_ports({"board_pose": "/board_pose"})
+    from_hand.tick_once()
+    assert np.linalg.norm(from_hand.goal_pose[:3, 3] - expected[:3, 3]) > 0.0005
+
+
+def test_a_line_from_the_set_point_with_none_held_starts_from_the_hand(model, configs) -> None:
+    cell = make_cell(model, configs)
+    start = model.fk(cell.robot.q)
+    node = _line(cell, axis="z", distance=0.03, start="set_point")  # the brakes hold the arm
+    node.tick_once()
+    np.testing.assert_allclose(node.goal_pose[:3, 3], start[:3, 3] + 0.03 * TILTED_BOARD[:3, 2])
+    assert any("no set point held" in text for text in cell.observer.texts)
+
+
 def test_move_linear_in_the_tool_frame_follows_the_hand_axis(model, configs) -> None:
     cell = make_cell(model, configs)
     start = model.fk(cell.robot.q)
