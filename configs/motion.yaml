@@ -22,7 +22,8 @@ cartesian:
   # same friction and mass errors leave a few N at the hand: millimetres at 2000 N/m)
   hold_integral_rate: 5.0   # 1/s
   hold_integral_limit: 10.0 # N (and 1 Nm)
-  hold_wait_s: 1.0          # s a motion may wait at its end for the hand to arrive
+  hold_wait_s: 1.0          # s a line, arc or joint motion may wait at its end for the hand to
+                            # arrive (the postcondition then judges where it is)
 ik:
   seeds: 8                  # the current configuration, home, then random ones
   extra_seeds: 32           # more random seeds while none has converged

@@ -58,6 +58,14 @@ class JointMotion(Skill):
         self.set_controller(self.jtc)
 
     def step(self) -> Status:
+        if self.jtc.done and (
+            self.jtc.t - self.jtc.trajectory.duration >= self.ctx.motion.cartesian.hold_wait_s
+        ):
+            # as a line's: the postcondition judges where the hand ended. A motion held up
+            # (seed 9415's over-hole motion, the held cell against the board) had pushed for
+            # its whole 30 s timeout, the arm beyond a joint limit, where every retry refused
+            # to start
+            return Status.SUCCESS
         if self.jtc.done and not getattr(self.params, "settle", True):
             # a line from this motion's set point follows (MoveLinear start: set_point): it
             # takes the hand the rest of the way, so the trajectory played and the hand within

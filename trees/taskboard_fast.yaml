@@ -9,8 +9,12 @@
 #   buttons' approaches stay: 4 cm above the key is inside the planner's keep-out box around
 #   its holder, and 3 cm above a button a line was blocked 6 mm short), and backs off 4 cm after
 #   a task instead of 5-6 cm (the pads are 22 mm tall; the key's bow stands 24 mm);
-# - as in the tasks' own picks of the plug and the cells, a motion over the part ends as it has
-#   played (settle: false) and the line down starts from its set point (start: set_point).
+# - the motion over the plug or a cell ends as it has played (settle: false, the hand within
+#   1 mm) and the line down starts from its set point (start: set_point), taking out the rest
+#   of its error: joint 7's friction lag had taken 0.2-0.4 s to settle out at each. The default
+#   tree keeps settling: with this in its plug, lid, cells and holes (and even without it in
+#   the key and buttons) it lost 1 board in 24 on the tuning seeds and 1 on 9400-9423, for
+#   1.6-1.9 s on the median trial.
 # The tasks are taskboard.yaml's subtrees, given these picks and retreats; the insertions
 # (Algorithm 1), the lid and the localization are theirs unchanged. The default tree stays
 # taskboard.yaml: `rgc bench rgc:taskboard_fast.yaml` compares the two.

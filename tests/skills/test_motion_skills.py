@@ -273,6 +273,24 @@ def test_a_task_pose_motion_without_settle_ends_once_played_and_within_the_goal(
     assert np.linalg.norm(from_hand.goal_pose[:3, 3] - expected[:3, 3]) > 0.0005
 
 
+def test_a_held_up_motion_fails_a_second_after_its_trajectory_instead_of_pushing_on(
+    model, configs
+) -> None:
+    """The arm never moves (something holds it): the motion ends cartesian.hold_wait_s after
+    its trajectory has played, and the postcondition says how far the hand is from the goal."""
+    cell = make_cell(model, configs)
+    node = _to_task(cell, task="key", height=0.06, planned=False)
+    node.tick_once()
+    duration = _jtc(cell).trajectory.duration
+    assert tick(node, cell.robot, max_ticks=3000) == Status.FAILURE
+    rec = cell.ctx.records["to_task"]
+    assert "postcondition: hand" in rec.message and "from the goal" in rec.message
+    waited = rec.t_end - rec.t_start - duration
+    assert (
+        configs.motion.cartesian.hold_wait_s <= waited < configs.motion.cartesian.hold_wait_s + 0.05
+    )
+
+
 def test_a_line_from_the_set_point_with_none_held_starts_from_the_hand(model, configs) -> None:
     cell = make_cell(model, configs)
     start = model.fk(cell.robot.q)

@@ -10,15 +10,13 @@ trees:
         name: open lid
         children:
           - GripperMove: {name: open fingers, params: {width: 0.03, speed: 0.1}}
-          # ends as it has played; the line down takes out the rest (as buttons.yaml's press)
           - MoveToTaskPose:
               name: over tab
               params: {task: battery_lid, height: 0.05, nearest: home, symmetric: true,
-                       symmetric_policy: fallback, settle: false}
+                       symmetric_policy: fallback}
           # the fingertips end on the lid around the tab: no integral pushing on through it
           - MoveLinear: {name: down to tab, params: {axis: z, frame: board, distance: -0.05,
-                                                    speed: 0.1, hold_integral: false,
-                                                    start: set_point}}
+                                                    speed: 0.1, hold_integral: false}}
           - Grasp: {name: grasp tab, params: {width: 0.020, force: 10.0, eps: 0.002}}
           # the latch: push the tab 4 mm towards the hinge, then turn the lid about it
           - MoveLinear: {name: unlatch, params: {axis: y, frame: board, distance: 0.004,
@@ -86,14 +84,12 @@ trees:
         children:
           # open just enough for the 14.5 mm cell: the pads stay clear of its neighbour
           - GripperMove: {name: open, params: {width: 0.024, speed: 0.1}}
-          # ends as it has played; the line down takes out the rest (as buttons.yaml's press)
           - MoveToTaskPose:
               name: over cell
               params: {task: "${cell}", height: 0.08, turns_deg: "${turns}", symmetric: true,
-                       symmetric_policy: fallback, settle: false}
+                       symmetric_policy: fallback}
           - MoveLinear: {name: down to cell, params: {axis: z, frame: board, distance: -0.08,
-                                                      speed: 0.12, acceleration: 1.0,
-                                                      start: set_point}}
+                                                      speed: 0.12, acceleration: 1.0}}
           - Grasp: {name: grasp cell, params: {width: 0.0145, force: 30.0, eps: 0.002}}
           - PullOut: {name: pull cell, params: {distance: 0.03, force: 10.0}}
           - MoveLinear: {name: lift cell, params: {axis: z, frame: board, distance: 0.03,
@@ -114,15 +110,12 @@ trees:
               # on a straight joint-space segment (and knocks the lid shut). 13 mm higher than
               # the insertion's start: there the held cell clears the housing's 10 mm padding
               # (motion.yaml planner.obstacle_padding), which refuses the start itself
-              # it ends as it has played: the line to the insertion's start takes out the rest
-              # of its error (as buttons.yaml's press) and settles there
               - MoveToTaskPose:
                   name: over hole
                   ports: {offset: "{cell_offset}"}
-                  params: {task: "${hole}", height: 0.045, symmetric: true, settle: false}
+                  params: {task: "${hole}", height: 0.045, symmetric: true}
               - MoveLinear: {name: pre-insertion, params: {axis: z, frame: board,
-                                                          distance: -0.013, speed: 0.05,
-                                                          start: set_point}}
+                                                          distance: -0.013, speed: 0.05}}
               # a light spiral on the hole's rim until the cell drops in (a cell shifts in
               # the grip: a wider search); the cell's end meets the rim 5.8-9.5 mm below the
               # start (a rest shallower than 2 mm is the cell in the air)

@@ -48,14 +48,11 @@ trees:
         name: pick plug
         children:
           - GripperMove: {name: open, params: {width: 0.03, speed: 0.1}}
-          # ends as it has played; the line down takes out the rest (as buttons.yaml's press)
           - MoveToTaskPose:
               name: over plug
-              params: {task: "${from}", height: 0.06, symmetric: true, nearest: home,
-                       settle: false}
+              params: {task: "${from}", height: 0.06, symmetric: true, nearest: home}
           - MoveLinear: {name: down to plug, params: {axis: z, frame: board, distance: -0.06,
-                                                      speed: 0.12, acceleration: 1.0,
-                                                      start: set_point}}
+                                                      speed: 0.12, acceleration: 1.0}}
           - Grasp: {name: grasp plug, params: {width: 0.012, force: 60.0, eps: 0.002}}
           - PullOut: {name: pull plug, params: {distance: 0.02}}
           - MoveLinear: {name: lift plug, params: {axis: z, frame: board, distance: 0.04,
