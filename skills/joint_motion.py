@@ -61,10 +61,10 @@ class JointMotion(Skill):
         if self.jtc.done and (
             self.jtc.t - self.jtc.trajectory.duration >= self.ctx.motion.cartesian.hold_wait_s
         ):
-            # as a line's: the postcondition judges where the hand ended. A motion held up
-            # (seed 9415's over-hole motion, the held cell against the board) had pushed for
-            # its whole 30 s timeout, the arm beyond a joint limit, where every retry refused
-            # to start
+            # as a line's: the postcondition judges where the hand ended. A motion that never
+            # arrived (seed 9415's over-hole motion, its controller gone unstable) had run on
+            # for its whole 30 s timeout and left the arm beyond a joint limit, where every
+            # retry refused to start
             return Status.SUCCESS
         if self.jtc.done and not getattr(self.params, "settle", True):
             # a line from this motion's set point follows (MoveLinear start: set_point): it
