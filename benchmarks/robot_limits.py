@@ -10,12 +10,17 @@ configs/robot.yaml), the 99.9th percentile, and the cycles past a limit. The acc
 include the impacts of contacts (a button's stop, a part seating), which no command asked for:
 the percentile tells them from a motion's.
 
-    python benchmarks/robot_limits.py [--seed 424242] [--tree rgc:taskboard.yaml]
+``--seeds N`` runs the seeds from ``--seed`` on, one after the other, and adds how many of
+them passed each limit and by how much at most (one seed is not the board: a run's peaks depend
+on where its board stands).
+
+    python benchmarks/robot_limits.py [--seed 424242] [--seeds 1] [--tree rgc:taskboard.yaml]
                                       [--faults real] [--json]
 """
 
 from __future__ import annotations
 
+import json
 from typing import Any
 
 import sim
@@ -109,5 +114,40 @@ def show(r: dict[str, Any]) -> None:
             print(f"    {label:6s} " + " ".join(f"{x:8.2f}" for x in v[label]))
 
 
+def over_seeds(results: list[dict[str, Any]]) -> dict[str, Any]:
+    """Per limit: the runs that passed it, and the largest peak over its limit of any run."""
+    out: dict[str, Any] = {"seeds": [r["seed"] for r in results]}
+    for name in (k for k, v in results[0].items() if isinstance(v, dict)):
+        past = [r["seed"] for r in results if r[name]["cycles_past"]]
+        out[name] = {
+            "runs_past": past,
+            "max_over_limit": max(r[name]["max_over_limit"] for r in results),
+        }
+    return out
+
+
+def main() -> None:
+    parser = whole_run.parser(__doc__)
+    parser.add_argument("--seeds", type=int, default=1, help="runs: --seed, --seed + 1, ...")
+    args = parser.parse_args()
+    results = [measure(s, args.tree, args.faults) for s in range(args.seed, args.seed + args.seeds)]
+    summary = over_seeds(results) if args.seeds > 1 else None
+    if args.json:
+        print(json.dumps(results[0] if summary is None else {"runs": results, **summary}))
+        return
+    for r in results:
+        show(r)
+    if summary is not None:
+        n = len(results)
+        print(f"over {n} seeds from {args.seed}:")
+        for name in (k for k, v in summary.items() if isinstance(v, dict)):
+            v = summary[name]
+            seeds = ", ".join(map(str, v["runs_past"])) or "none"
+            print(
+                f"  {name:33s} largest/limit {v['max_over_limit']:5.2f}, runs past a limit "
+                f"{len(v['runs_past'])}/{n} ({seeds})"
+            )
+
+
 if __name__ == "__main__":
-    whole_run.main(__doc__, measure, show)
+    main()

@@ -18,14 +18,19 @@ from sim.faults import draw_faults, load_fault_profile
 from trees.paths import resolve_tree
 
 
-def arguments(doc: str) -> argparse.Namespace:
+def parser(doc: str) -> argparse.ArgumentParser:
     """``--seed`` (424242), ``--tree`` (the whole board), ``--faults`` (real), ``--json``."""
-    parser = argparse.ArgumentParser(description=doc.splitlines()[0])
-    parser.add_argument("--seed", type=int, default=424242)
-    parser.add_argument("--tree", default="rgc:taskboard.yaml")
-    parser.add_argument("--faults", default="real")
-    parser.add_argument("--json", action="store_true")
-    return parser.parse_args()
+    p = argparse.ArgumentParser(description=doc.splitlines()[0])
+    p.add_argument("--seed", type=int, default=424242)
+    p.add_argument("--tree", default="rgc:taskboard.yaml")
+    p.add_argument("--faults", default="real")
+    p.add_argument("--json", action="store_true")
+    return p
+
+
+def arguments(doc: str) -> argparse.Namespace:
+    """The parsed arguments of ``parser``."""
+    return parser(doc).parse_args()
 
 
 def run(seed: int, tree: str, faults: str) -> RunReport:
