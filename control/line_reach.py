@@ -56,6 +56,7 @@ def line_in_limits(
     posture = q.copy()
     zeros = np.zeros_like(q)
     eye = np.eye(len(q))
+    damping = _DAMPING * np.eye(6)
     dyn = model.dynamics(q, zeros, width)  # the pose and Jacobian at q, in one pass
     for goal in goals:
         p0, R0 = dyn.p.copy(), dyn.R.copy()
@@ -67,7 +68,7 @@ def line_in_limits(
             p_ref, R_ref = p0 + s * dp, R0 @ pin.exp3(s * w)
             for _ in range(_ITERATIONS):
                 J = dyn.J
-                J_pinv = J.T @ np.linalg.inv(J @ J.T + _DAMPING * np.eye(6))
+                J_pinv = J.T @ np.linalg.inv(J @ J.T + damping)
                 e = _error(dyn.p, dyn.R, p_ref, R_ref)
                 q = q + J_pinv @ e + _POSTURE_GAIN * (eye - J_pinv @ J) @ (posture - q)
                 dyn = model.dynamics(q, zeros, width)

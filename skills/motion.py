@@ -349,13 +349,11 @@ class MoveLinear(Skill):
 
     def start(self) -> None:
         p = self.params
-        T = self.hand_pose()
-        if p.start == "set_point":
-            held = held_set_point(self)
-            if held is None:
+        T = held_set_point(self) if p.start == "set_point" else None
+        if T is None:
+            if p.start == "set_point":
                 self.event("no set point held: the line starts from the hand")
-            else:
-                T = held
+            T = self.hand_pose()
         if p.frame == "board":
             board = self.optional_input("board_pose")
             if board is None:
