@@ -10,17 +10,20 @@ configs/robot.yaml), the 99.9th percentile, and the cycles past a limit. The acc
 include the impacts of contacts (a button's stop, a part seating), which no command asked for:
 the percentile tells them from a motion's.
 
-``--seeds N`` runs the seeds from ``--seed`` on, one after the other, and adds how many of
-them passed each limit and by how much at most (one seed is not the board: a run's peaks depend
-on where its board stands).
+``--seeds N`` runs the seeds from ``--seed`` on (``--workers`` processes at a time, each run
+on one core) and adds how many of them passed each limit and by how much at most (one seed is
+not the board: a run's peaks depend on where its board stands).
 
-    python benchmarks/robot_limits.py [--seed 424242] [--seeds 1] [--tree rgc:taskboard.yaml]
-                                      [--faults real] [--json]
+    python benchmarks/robot_limits.py [--seed 424242] [--seeds 1] [--workers 1]
+                                      [--tree rgc:taskboard.yaml] [--faults real] [--json]
 """
 
 from __future__ import annotations
 
 import json
+import multiprocessing
+from concurrent.futures import ProcessPoolExecutor
+from functools import partial
 from typing import Any
 
 import sim
@@ -37,8 +40,15 @@ from sim.physics import TIMESTEP
 class _Recorder:
     """Wraps a controller: keeps (dq, tau, tau - g) of each cycle it computes."""
 
-    def __init__(self, controller: Any, model: RobotModel, rows: list[list[np.ndarray]]) -> None:
+    def __init__(
+        self,
+        controller: Any,
+        model: RobotModel,
+        rows: list[list[np.ndarray]],
+        controllers: list[Any],
+    ) -> None:
         self.controller = controller
+        controllers.append(controller)
         self.model = model
         self.run: list[np.ndarray] = []
         rows.append(self.run)
@@ -56,11 +66,12 @@ class _Recorder:
 def measure(seed: int, tree: str, faults: str) -> dict[str, Any]:
     model = RobotModel()
     runs: list[list[np.ndarray]] = []
+    controllers: list[Any] = []
     robot_cls = sim.world.SimRobot
     set_controller = robot_cls.set_controller
 
     def recording_set(self: Any, controller: Any) -> None:
-        wrapped = None if controller is None else _Recorder(controller, model, runs)
+        wrapped = None if controller is None else _Recorder(controller, model, runs, controllers)
         set_controller(self, wrapped)
 
     robot_cls.set_controller = recording_set
@@ -86,6 +97,14 @@ def measure(seed: int, tree: str, faults: str) -> dict[str, Any]:
         "faults": faults,
         "status": report.status,
         "cycles": len(rows),
+        # what kept the joints under their limits: lines slowed by their joint velocity
+        # governor (control.cartesian) and PCAC pushes faded by its speed limit (control.pcac)
+        "lines": sum(hasattr(c, "lag") for c in controllers),
+        "lines_slowed": sum(getattr(c, "lag", 0.0) > 0.0 for c in controllers),
+        "slowed_s": sum(getattr(c, "lag", 0.0) for c in controllers),
+        "pcac_speed_limited_cycles": sum(
+            getattr(c, "speed_limited_cycles", 0) for c in controllers
+        ),
     }
     for name, (values, limit) in limits.items():
         peak = np.abs(values).max(axis=0)
@@ -103,6 +122,11 @@ def show(r: dict[str, Any]) -> None:
     print(
         f"{r['tree']}, seed {r['seed']}, faults {r['faults']}: {r['status']}, "
         f"{r['cycles']} controlled cycles"
+    )
+    print(
+        f"  lines slowed by their joint velocity governor: {r['lines_slowed']} of {r['lines']}, "
+        f"{r['slowed_s']:.2f} s in all; PCAC pushes faded by the speed limit: "
+        f"{r['pcac_speed_limited_cycles']} cycles"
     )
     for name in (k for k, v in r.items() if isinstance(v, dict)):
         v = r[name]
@@ -129,8 +153,18 @@ def over_seeds(results: list[dict[str, Any]]) -> dict[str, Any]:
 def main() -> None:
     parser = whole_run.parser(__doc__)
     parser.add_argument("--seeds", type=int, default=1, help="runs: --seed, --seed + 1, ...")
+    parser.add_argument("--workers", type=int, default=1, help="runs at a time, one core each")
     args = parser.parse_args()
-    results = [measure(s, args.tree, args.faults) for s in range(args.seed, args.seed + args.seeds)]
+    if args.seeds < 1 or args.workers < 1:
+        parser.error("--seeds and --workers must be at least 1")
+    seeds = range(args.seed, args.seed + args.seeds)
+    one = partial(measure, tree=args.tree, faults=args.faults)
+    if args.workers == 1:
+        results = [one(s) for s in seeds]
+    else:  # each worker a fresh process: the recorder patches its own class
+        spawn = multiprocessing.get_context("spawn")
+        with ProcessPoolExecutor(args.workers, mp_context=spawn) as pool:
+            results = list(pool.map(one, seeds))
     summary = over_seeds(results) if args.seeds > 1 else None
     if args.json:
         print(json.dumps(results[0] if summary is None else {"runs": results, **summary}))

@@ -30,6 +30,11 @@ defaults:
   force_ki: {x: 8.0, y: 8.0, z: 8.0, rx: 8.0, ry: 8.0, rz: 8.0}
   force_kd: {x: 0.005, y: 0.005, z: 0.005, rx: 0.0, ry: 0.0, rz: 0.0}
   force_integral_limit: {x: 40.0, y: 40.0, z: 40.0, rx: 3.0, ry: 3.0, rz: 3.0}
+  # the hand's speed along a force-controlled axis where its push has faded out (from 0.8 of
+  # it), m/s and rad/s: a force loop on something that gives way speeds on (seed 9302's key
+  # turned at 2.97 rad/s, joint 7 at 1.14 of its limit). 2 rad/s about the tool axis is 0.77
+  # of joint 7's limit; 0.5 m/s is twice the fastest line (no force task came near it)
+  speed_limit: {x: 0.5, y: 0.5, z: 0.5, rx: 2.0, ry: 2.0, rz: 2.0}
   derivative_cutoff_hz: 20.0
   wiggle:
     enabled: false          # the paper's insertionTask flag
@@ -50,6 +55,10 @@ tasks:
   insert_key:
     stiffness: {z: 0.0}
     force: {z: 6.0}
+    # the way down at 6 N (trees/tasks/key.yaml) no faster than the 3 N push came down
+    # (3 N over free_damping): landing on the cylinder at up to 60 mm/s, the key slid 0.7 mm
+    # up in the fingers and ended short of the tumbler (seeds 9413, 9421)
+    speed_limit: {z: 0.03}
     wiggle: {enabled: true, frequency_hz: 2.0, amplitude_deg: 1.5}
   turn_key:
     # keep pressing the key home while turning: the tumbler lets go only past 19 of 20 mm

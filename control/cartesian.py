@@ -9,6 +9,14 @@ Once the set point has arrived, an integral term (``hold_integral_rate`` times K
 ``hold_integral_limit`` N and a tenth of it in Nm) takes out the steady error that joint
 friction and the model's mass errors leave: on a real arm they are a few newtons at the hand,
 millimetres at 2000 N/m. It does not act while the set point moves.
+
+The set point keeps the joints within ``joint_velocity_scale`` of their velocity limits: each
+cycle the joint velocities that the profile's full-speed twist asks for, J^+ v_ref, are
+measured against the limits, and where one would pass its share the profile plays slower (its
+time advances at a rate sigma < 1, which falls at ``GOVERNOR_DOWN`` per s and comes back at
+``GOVERNOR_UP``). A line's speed is a hand speed; near a wrist singularity the same 0.25 m/s
+asked joint 5 for 2.97 rad/s, 1.14 of its limit (seeds 9316, 9317, real). Where no joint comes
+near its share, sigma stays 1 and the arithmetic is the plain profile's.
 """
 
 from __future__ import annotations
@@ -27,6 +35,12 @@ from control.saturation import TorqueLimiter, check_state, solve
 Vec = NDArray[np.float64]
 Mat = NDArray[np.float64]
 
+#: how fast the profile's rate may fall and come back, 1/s (from 1 to 0.5 in 25 ms, back in
+#: 0.1 s): the set point's speed changes by at most 2 % of the line's per 1 ms cycle, which the
+#: impedance follows without a kick
+GOVERNOR_DOWN = 20.0
+GOVERNOR_UP = 5.0
+
 
 class CartesianLineController:
     """Moves the hand from where it is at start to ``base_T_goal``; a `Controller`.
@@ -41,6 +55,8 @@ class CartesianLineController:
         hold_integral_limit: the integral force's limit, N (torque: a tenth of it, Nm).
         acceleration: peak acceleration along the line, m/s^2, its jerk ten times that per
             second (None: 4 x speed per second, reached in 0.25 s whatever the speed).
+        joint_velocity_scale: the share of each joint's velocity limit the set point may ask
+            for (the joint trajectories' ``velocity_scale``, configs/motion.yaml).
     """
 
     def __init__(
@@ -54,7 +70,10 @@ class CartesianLineController:
         hold_integral_rate: float = 0.0,
         hold_integral_limit: float = 10.0,
         acceleration: float | None = None,
+        joint_velocity_scale: float = 0.8,
     ) -> None:
+        if not 0.0 < joint_velocity_scale <= 1.0:
+            raise ValueError(f"joint_velocity_scale must be in (0, 1], got {joint_velocity_scale}")
         self.model = model
         self.goal = np.asarray(base_T_goal, dtype=float)
         self.acceleration = acceleration
@@ -71,7 +90,14 @@ class CartesianLineController:
             model.tau_max, model.arm.torque_rate_limit, dt, previous_user_torque
         )
         self.started = False
+        #: time along the profile since the start, s: the robot's time since then less what
+        #: the joint velocity governor held it back (``lag``)
         self.t = 0.0
+        self.lag = 0.0
+        #: the profile's rate now (1: full speed)
+        self.rate = 1.0
+        self._share = joint_velocity_scale
+        self._inv_v_max = 1.0 / np.asarray(model.v_max, dtype=float)
         self.duration = 0.0
         self.error = np.zeros(6)
         self._eps6 = 1e-6 * np.eye(6)
@@ -122,14 +148,19 @@ class CartesianLineController:
         self.dyn = dyn  # this cycle's, for a subclass (the model still holds this state)
         if not self.started:
             self._start(state, dyn.p, dyn.R)
-        self.t = state.t - self.t0
+        self.t = state.t - self.t0 - self.lag
         s, ds, _ = self._profile.at_time(min(self.t, self.duration))
         s, ds = s[0], (ds[0] if self.t < self.duration else 0.0)
         p_ref, R_ref, v_ref = self.reference(s, ds)
+        J = dyn.J
+        X = solve(J.dot(J.T) + self._eps6, J)  # (J^T)^+, 6x7; its transpose is J^+
+        if ds != 0.0:
+            v_ref = self._govern(v_ref, X)
+        elif self.rate != 1.0:
+            self.rate = 1.0
         # ndarray.dot, not @: the same BLAS products at a third of matmul's call overhead
         e = np.concatenate((p_ref - dyn.p, dyn.R.dot(pin.log3(dyn.R.T.dot(R_ref)))))
         self.error = e
-        J = dyn.J
         F = self.K * e + self.D * (v_ref - J.dot(state.dq))
         if self.t >= self.duration and self.K_I_rate > 0.0:
             if self.integrating:
@@ -139,10 +170,24 @@ class CartesianLineController:
                     self._i_limit,
                 )
             F = F + self._integral
-        X = solve(J.dot(J.T) + self._eps6, J)
         tau_null = 10.0 * (self.posture - state.q) - 2.0 * state.dq
         tau_user = dyn.eta + (F - X.dot(tau_null)).dot(J) + tau_null  # J^T (F - X tau_null)
         return self.limiter(tau_user, dyn.g)
+
+    def _govern(self, v_full: Vec, X: Mat) -> Vec:
+        """The set point's twist this cycle: ``v_full`` (the profile's at full rate) times the
+        rate that keeps J^+ v_ref within the joints' share of their limits; the profile's
+        time advances by that rate from the next cycle."""
+        need = float((np.abs(v_full.dot(X)) * self._inv_v_max).max())  # of the limits
+        target = self._share / need if need > self._share else 1.0
+        rate = self.rate
+        if target != rate:
+            rate = min(max(target, rate - GOVERNOR_DOWN * self.dt), rate + GOVERNOR_UP * self.dt)
+            self.rate = rate
+        if rate == 1.0:
+            return v_full
+        self.lag += (1.0 - rate) * self.dt
+        return v_full * rate
 
     def position_error(self) -> float:
         """Distance of the hand from the current set point, m."""
@@ -172,6 +217,7 @@ class CartesianArcController(CartesianLineController):
         turn_hand: bool = True,
         hold_integral_rate: float = 0.0,
         hold_integral_limit: float = 10.0,
+        joint_velocity_scale: float = 0.8,
     ) -> None:
         self.turn_hand = turn_hand
         self.pivot = np.asarray(pivot, dtype=float)
@@ -187,6 +233,7 @@ class CartesianArcController(CartesianLineController):
             dt,
             hold_integral_rate,
             hold_integral_limit,
+            joint_velocity_scale=joint_velocity_scale,
         )
 
     def _path(self) -> tuple[float, float]:

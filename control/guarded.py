@@ -39,7 +39,7 @@ class GuardedLineController(CartesianLineController):
         force: the applied force along the motion that counts as contact, N.
         tare_s: when the observer is tared after the start, s.
         confirm_s: the force must stay above ``force`` this long, s.
-        stiffness, previous_user_torque, dt: as CartesianLineController.
+        stiffness, previous_user_torque, dt, joint_velocity_scale: as CartesianLineController.
     """
 
     def __init__(
@@ -53,8 +53,17 @@ class GuardedLineController(CartesianLineController):
         stiffness: tuple[float, float] = (1500.0, 100.0),
         previous_user_torque: Vec | None = None,
         dt: float = 0.001,
+        joint_velocity_scale: float = 0.8,
     ) -> None:
-        super().__init__(model, base_T_goal, speed, stiffness, previous_user_torque, dt)
+        super().__init__(
+            model,
+            base_T_goal,
+            speed,
+            stiffness,
+            previous_user_torque,
+            dt,
+            joint_velocity_scale=joint_velocity_scale,
+        )
         self.threshold = force
         self.tare_s = tare_s
         self.confirm_s = confirm_s

@@ -13,6 +13,16 @@ K, clamped to ``hold_integral_limit``) takes out the steady error that joint fri
 model's mass errors leave (K e alone must exceed the friction: 0.3 Nm on joint 7 at 50 Nm/rad
 is a 6 mrad error). The integral is not active while the trajectory plays, so a motion's
 transient tracking error does not wind it up.
+
+The torque's rate limit keeps the torque's direction (``TorqueLimiter(keep_direction=True)``):
+the feed-forward M ddq_d of a fast trajectory changes faster than the 1000 Nm/s the arm takes
+(6.5 Nm per cycle on joint 1 where the acceleration turns, seed 9301, `real`), and near q2 = 0
+it asks joints 1 and 3 for nearly the same change (M13 / sqrt(M11 M33) = 0.96-0.97). Clipped
+joint by joint, joint 3's smaller change arrived while joint 1's lagged 25-30 Nm behind: that
+difference drove their counter-rotation, whose inertia is a few percent of theirs, to joint 1
+at 1.01-1.09 of its velocity limit (2.21 rad/s against 1.41 asked, joint 3 at -0.05 against
+0.74). Scaled as a whole, the step lags along the torque asked for, which the arm's inertia
+turns into a lag along the path (the same seed: 0.80 of a limit, as with no rate limit).
 """
 
 from __future__ import annotations
@@ -74,7 +84,11 @@ class JointTrajectoryController:
         self._zeta = params.damping_ratio
         self.D: Vec | None = None
         self.limiter = TorqueLimiter(
-            model.tau_max, model.arm.torque_rate_limit, trajectory.dt, previous_user_torque
+            model.tau_max,
+            model.arm.torque_rate_limit,
+            trajectory.dt,
+            previous_user_torque,
+            keep_direction=True,
         )
         self.t0: float | None = None
         self._cycles = 0

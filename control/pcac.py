@@ -33,6 +33,14 @@ of the held part over the surface until it drops into the hole):
   controller's arithmetic is exactly the paper's above, bit for bit;
 - ``set_force`` changes one force-controlled axis's desired force while running (the same PID
   and integral carry on: a lighter push while searching, the task's force once in).
+
+And one that is always on, a **speed limit** on the force-controlled axes: a force loop
+pushing on something that gives way (a key whose tumbler has let go, a plug whose latch has)
+winds its integral up and speeds the hand on, with nothing but ``free_damping`` to stop it: seed
+9302's key turned at 2.97 rad/s, joint 7 at 1.14 of its velocity limit (real). Past
+``SPEED_FADE_FROM`` of the axis's ``speed_limit`` the push in the direction of the motion
+fades, to nothing at the limit, and its integral stops winding. Below that, the arithmetic is
+the paper's.
 """
 
 from __future__ import annotations
@@ -57,6 +65,9 @@ Mat = NDArray[np.float64]
 #: a set-point path: time (s, since the path started) -> task-frame offset [x, y, z] of the
 #: translational set point (m)
 Path = Callable[[float], Vec]
+
+#: the share of a force axis's ``speed_limit`` where its push starts to fade
+SPEED_FADE_FROM = 0.8
 
 
 @dataclass(frozen=True)
@@ -194,6 +205,9 @@ class Pcac:
         i_bound = np.asarray(p.force_integral_limit) / np.maximum(self._ki, 1e-12)
         self._f_int_lo, self._f_int_hi = -i_bound, i_bound
         self._stiff_axes = ~self._force_axes
+        self._speed_limit = np.asarray(p.speed_limit, dtype=float)
+        self._fade_from = SPEED_FADE_FROM * self._speed_limit
+        self._fade_band = self._speed_limit - self._fade_from
         self._any_force = bool(self._force_axes.any())
         self._any_integral = bool((self._KI > 0.0).any())
         self._KI_dt_mask = (self._KI > 0.0) * dt
@@ -215,6 +229,8 @@ class Pcac:
         # telemetry for skills and logging (task frame)
         self.t = 0.0
         self.applied_wrench = np.zeros(6)
+        #: cycles in which the speed limit faded a push (telemetry)
+        self.speed_limited_cycles = 0
         self.pose_error = np.zeros(6)
         self.commanded_wrench = np.zeros(6)
         if path is not None:
@@ -312,6 +328,18 @@ class Pcac:
         """The desired task-frame wrench on the force-controlled axes now (N, Nm)."""
         return self._f_des.copy()
 
+    def _limit_speed(
+        self, f_task: Vec, v: Vec, speed: Vec, fast: NDArray[np.bool_], f_int: Vec
+    ) -> Vec:
+        """The force loop's output with its push along the motion faded on the ``fast`` force
+        axes (1 at the fade's start, 0 at the speed limit), and the integral of those it
+        pushes along held at ``f_int`` (last cycle's): it does not wind up against the fade."""
+        fade = np.clip((self._speed_limit - speed) / self._fade_band, 0.0, 1.0)
+        along = fast & (f_task * v > 0.0)
+        self.speed_limited_cycles += bool(along.any())
+        self._f_int = np.where(along, f_int, self._f_int)
+        return np.where(along, f_task * fade, f_task)
+
     # -- the 1 kHz cycle -------------------------------------------------------------------
     def compute(self, state: RobotState) -> Vec:
         check_state(state)
@@ -333,13 +361,20 @@ class Pcac:
         self.applied_wrench = f_applied
         force_on = t >= self.params.bias_window_s
 
+        v_task = J.dot(dq).reshape(2, 3).dot(Rt).ravel()
+
         # Lines 1-4: PID force control on the force axes.
         if force_on and self._any_force:
             f_err = (self._f_des - f_applied) * self._force_axes
+            f_int = self._f_int
             self._f_int = np.minimum(
-                np.maximum(self._f_int + f_err * self.dt, self._f_int_lo), self._f_int_hi
+                np.maximum(f_int + f_err * self.dt, self._f_int_lo), self._f_int_hi
             )
             f_task = self._kp * f_err + self._ki * self._f_int + self._kd * self._deriv(f_err)
+            speed = np.abs(v_task)
+            fast = self._force_axes & (speed > self._fade_from)
+            if fast.any():
+                f_task = self._limit_speed(f_task, v_task, speed, fast, f_int)
         else:
             if not force_on and t + self.dt >= self.params.bias_window_s:
                 self.observer.remove_bias()
@@ -368,7 +403,6 @@ class Pcac:
         self.pose_error = e
 
         # Line 12: impedance (P, I, D) on the stiffness axes, damping on all.
-        v_task = J.dot(dq).reshape(2, 3).dot(Rt).ravel()
         if self._any_integral:
             self._e_int += e * self._KI_dt_mask
             f_task += self._KI * self._e_int

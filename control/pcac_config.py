@@ -23,6 +23,7 @@ SIX_AXIS_KEYS: frozenset[str] = frozenset(
         "force_ki",
         "force_kd",
         "force_integral_limit",
+        "speed_limit",
     }
 )
 
@@ -51,6 +52,11 @@ class PcacParams:
     force_ki: Vec6 = field(default=(8.0,) * 6, metadata=bounds(lo=0.0))
     force_kd: Vec6 = field(default=(0.0,) * 6, metadata=bounds(lo=0.0))
     force_integral_limit: Vec6 = field(default=(40.0,) * 3 + (3.0,) * 3, metadata=bounds(lo=0.0))
+    #: the hand's speed along a force-controlled axis at which its push has faded out, m/s and
+    #: rad/s (the fade starts at SPEED_FADE_FROM of it; control.pcac)
+    speed_limit: Vec6 = field(
+        default=(0.5,) * 3 + (2.0,) * 3, metadata=bounds(lo=0.0, open_lo=True)
+    )
     derivative_cutoff_hz: float = field(default=20.0, metadata=bounds(lo=0.0, open_lo=True))
     wiggle: WiggleParams = field(default_factory=WiggleParams)
     nullspace_stiffness: float = field(default=10.0, metadata=bounds(lo=0.0))

@@ -66,14 +66,29 @@ class TorqueLimiter:
         rate_max: torque rate limit, Nm/s.
         dt: control period, s.
         initial: the gravity-free torque of the previous controller, Nm (0 from the brakes).
+        keep_direction: where a joint's step passes the rate limit, scale the whole step
+            down to it (every joint by the same factor) instead of clipping each joint on its
+            own. Clipping turns the torque the arm gets away from the one asked for: the
+            joints whose change is small arrive, the others lag, and their difference drives
+            whatever mode it falls on, however light. A step within the limit is the same
+            either way.
     """
 
     def __init__(
-        self, tau_max: Vec, rate_max: float, dt: float, initial: Vec | None = None
+        self,
+        tau_max: Vec,
+        rate_max: float,
+        dt: float,
+        initial: Vec | None = None,
+        keep_direction: bool = False,
     ) -> None:
         self.tau_max = np.asarray(tau_max, dtype=float)
         self.step_max = rate_max * dt
+        self.keep_direction = keep_direction
         self.previous = np.zeros(7) if initial is None else np.asarray(initial, dtype=float)
+        #: the last total torque returned (None: none yet), to tell whether the robot still
+        #: runs it
+        self.last: Vec | None = None
         # the bounds as arrays: a ufunc with an array operand skips the scalar's conversion
         self._step_hi = np.full(self.tau_max.shape, self.step_max)
         self._step_lo = -self._step_hi
@@ -83,7 +98,14 @@ class TorqueLimiter:
         """Total torque g + tau_user after rate and magnitude limits; raises on non-finite."""
         if not math.isfinite(sum(tau_user.tolist())):
             raise ControlError(f"controller produced non-finite torques: {tau_user}")
-        delta = np.minimum(np.maximum(tau_user - self.previous, self._step_lo), self._step_hi)
+        if self.keep_direction:
+            delta = tau_user - self.previous
+            largest = max(map(abs, delta.tolist()))
+            if largest > self.step_max:
+                delta = delta * (self.step_max / largest)
+        else:
+            delta = np.minimum(np.maximum(tau_user - self.previous, self._step_lo), self._step_hi)
         tau = np.minimum(np.maximum(g + self.previous + delta, self._tau_lo), self.tau_max)
         self.previous = tau - g
+        self.last = tau
         return tau

@@ -234,8 +234,22 @@ class Skill(PortsMixin, py_trees.behaviour.Behaviour):
         return self.ctx.model.fk(s.q, s.gripper_width)
 
     def previous_user_torque(self) -> NDArray[np.float64]:
-        """The gravity-free torque now commanded, Nm, so the next controller starts smoothly."""
+        """The gravity-free torque now commanded, Nm, so the next controller starts smoothly.
+
+        Where the robot still runs the last controller a skill set (its last torque is the
+        one commanded), that controller's own gravity-free torque: with the gravity of the
+        state it saw. The state read here is a cycle newer, and its gravity moved the rate
+        limit's start by up to 1 % of a cycle's step at a handover (benchmarks/robot_limits.py).
+        """
         s = self.ctx.robot.state()
+        limiter = getattr(self.ctx.controller, "limiter", None)
+        if limiter is not None:
+            last = limiter.last
+            # set and not yet run (a hold set by the skill that just ended): where it would
+            # have started from, unless the brakes have since taken over (no torque)
+            runs = np.array_equal(last, s.tau_commanded) if last is not None else None
+            if runs or (runs is None and bool(np.any(s.tau_commanded))):
+                return np.array(limiter.previous, dtype=float)
         return s.tau_commanded - self.ctx.model.gravity(s.q, s.gripper_width)
 
     def settled(self, speed: float = SETTLED_SPEED) -> bool:

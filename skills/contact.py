@@ -258,6 +258,16 @@ class InsertParams(SkillParams):
         unit="N",
         **_FORCE,
     )
+    approach_force: float | None = param(
+        None,
+        doc="the push along the hand's z on the way down to the surface, before the search "
+        "(left out: search_force). A light push may not move the arm at all: the joints' "
+        "friction holds it, and the force observer takes the friction for a contact (a key "
+        "held 1.5-2.7 mm below its start at 3 N, where the cylinder lies 2.5-9 mm below, was "
+        "searched for in the air)",
+        unit="N",
+        **_FORCE,
+    )
     drop: float = param(
         0.0015,
         doc="the part is in once the hand is this much deeper than where it first rested on "
@@ -345,7 +355,7 @@ class Insert(_PcacSkill):
             data_type=np.ndarray, description="base_T_ee (4x4) when inserted"
         )
     }
-    FORCE_PARAMS = {"search_force": 2}
+    FORCE_PARAMS = {"search_force": 2, "approach_force": 2}
 
     def start(self) -> None:
         p = self.params
@@ -355,7 +365,10 @@ class Insert(_PcacSkill):
         if self._searching and p.search_force is not None:
             push = p.search_force
         self._push = push
-        self._start_pcac({2: push} if push != self._task_force else None)
+        approach = push
+        if self._searching and p.approach_force is not None:
+            approach = p.approach_force
+        self._start_pcac({2: approach} if approach != self._task_force else None)
         self._phase = "approach" if self._searching else "insert"
         self._rest_t, self._rest_depth = self.ctx.now(), 0.0
         self._search_t0: float | None = None
@@ -447,7 +460,7 @@ class Insert(_PcacSkill):
     def _start_spiral(self, prefix: str = "search: ") -> None:
         """Follow the spiral over the surface with the search's light push."""
         self._press_until = None
-        if self._push != self._task_force:
+        if self.pcac.desired_force[2] != self._push:
             self.pcac.set_force(2, self._push)
         radius = self._radius()
         self._spiral = ArchimedeanSpiral(self.params.search_pitch, self.params.search_speed, radius)
@@ -460,7 +473,7 @@ class Insert(_PcacSkill):
     def _found(self) -> None:
         """The tip is in: the set point stays at the hand, the task's force pushes on."""
         self.pcac.hold_path(recentre=True)
-        if self._push != self._task_force:
+        if self.pcac.desired_force[2] != self._task_force:
             self.pcac.set_force(2, self._task_force)
         self._found_r = self._lateral()
         self._phase = "insert"

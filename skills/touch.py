@@ -120,6 +120,7 @@ def _guarded(skill: Skill, goal: Mat) -> GuardedLineController:
         confirm_s=g.confirm_s,
         stiffness=g.stiffness,
         previous_user_torque=skill.previous_user_torque(),
+        joint_velocity_scale=skill.ctx.motion.trajectory.velocity_scale,
     )
 
 
@@ -358,6 +359,7 @@ class RefineBoard(JointMotion):
             goal,
             speed=_LINE_SPEED,
             previous_user_torque=self.previous_user_torque(),
+            joint_velocity_scale=self.ctx.motion.trajectory.velocity_scale,
             hold_integral_rate=cartesian.hold_integral_rate if hold else 0.0,
             hold_integral_limit=cartesian.hold_integral_limit,
         )

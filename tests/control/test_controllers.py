@@ -9,6 +9,7 @@ import mujoco
 import numpy as np
 import pytest
 
+from control.cartesian import CartesianLineController
 from control.gravity import GravityCompensation
 from control.interfaces import RobotState
 from control.joint_controller import DAMPING_PERIOD, JointTrajectoryController, modal_damping
@@ -16,10 +17,10 @@ from control.model import RobotModel
 from control.motion_config import load_motion_config
 from control.pcac import Pcac
 from control.pcac_config import load_pcac_config
-from control.saturation import ControlError
+from control.saturation import ControlError, TorqueLimiter
 from control.trajectory import plan_trajectory
 from sim.physics import set_contact_group
-from sim.world import World
+from sim.world import RobotFault, World
 
 SURFACE_GAP = 0.004  # m between the fingertips and the surface at the start
 
@@ -191,13 +192,16 @@ def _xy_angles(R0: np.ndarray, world: World) -> tuple[float, float]:
     return float(math.atan2(R[2, 1], R[2, 2])), float(-math.asin(np.clip(R[2, 0], -1, 1)))
 
 
-def test_commanded_torques_never_exceed_limits_or_rate(world, model) -> None:
+def test_commanded_torques_never_exceed_limits_or_rate(surface_world, model) -> None:
+    world = surface_world
     world.reset()
     params = load_pcac_config()["hold"]
     pcac = Pcac(model, params, base_R_task=np.eye(3))
     run(world, pcac, 0.05)
-    # yank the set point far away: saturation and rate limits must hold every cycle
-    pcac.x_init = pcac.x_init + np.array([0.3, -0.3, 0.3])
+    # yank the set point 0.3 m into the rigid block below the fingers (in free space the
+    # light wrist would pass its velocity limit, and the reflex stop the arm): saturation and
+    # rate limits must hold every cycle
+    pcac.x_init = pcac.x_init + np.array([0.0, 0.0, -0.3])
     world.robot.set_controller(pcac)
     taus, users = [], []
     for _ in range(300):
@@ -207,6 +211,7 @@ def test_commanded_torques_never_exceed_limits_or_rate(world, model) -> None:
         users.append(s.tau_commanded - model.gravity(s.q, s.gripper_width))
     taus = np.array(taus)
     assert np.all(np.abs(taus) <= model.tau_max + 1e-9)
+    assert np.any(np.abs(taus) >= model.tau_max - 1e-9)  # some joint saturated
     assert np.max(np.abs(np.diff(np.array(users), axis=0))) <= 1.0 + 0.05  # 1000 Nm/s at 1 ms
     world.robot.set_controller(None)
 
@@ -251,3 +256,75 @@ def test_the_hold_integral_takes_out_the_error_joint_friction_leaves(
             assert error.max() < 2e-4
     finally:
         world.close()
+
+
+@pytest.mark.parametrize("speed_limit", [2.0, 100.0])
+def test_a_force_axis_that_gives_way_stays_under_its_speed_limit(world, model, speed_limit) -> None:
+    """A turning torque on nothing (a key whose tumbler let go): the force loop alone spins the
+    hand up until joint 7 passes its 2.61 rad/s limit and Franka's reflex stops the arm; the
+    speed limit fades the push from 0.8 of it and the integral stops winding."""
+    world.reset()
+    params = load_pcac_config()["turn_key"]
+    params = dataclasses.replace(
+        params, force=(0.0,) * 5 + (-1.0,), speed_limit=(0.5,) * 3 + (speed_limit,) * 3
+    )
+    pcac = Pcac(model, params)
+
+    def rz_speed() -> float:
+        s = world.robot.state()
+        return abs(float((model.dynamics(s.q, s.dq, s.gripper_width).J @ s.dq)[5]))
+
+    if speed_limit == 2.0:
+        peak = max(run(world, pcac, 1.2, every=0.001, probe=rz_speed))
+        world.robot.set_controller(None)
+        assert 0.8 * speed_limit <= peak <= speed_limit
+    else:
+        with pytest.raises(RobotFault, match=r"joint_velocity_violation \(joint 7"):
+            run(world, pcac, 1.2, every=0.001)
+        assert world.robot.brakes_engaged
+
+
+@pytest.mark.parametrize("scale", [1.0, 0.5])
+def test_a_fast_line_keeps_the_joints_within_their_share_of_the_velocity_limits(
+    world, model, scale
+) -> None:
+    """A 0.34 m line at 1 m/s asks the joints for up to 0.94 of their limits; with a share of
+    0.5 the profile plays slower (its rate falls to about 0.6) and the joints peak near 0.6
+    (the impedance's tracking on top), and the line still ends at its goal."""
+    world.reset()
+    goal = world.ee_pose().copy()
+    goal[:3, 3] += [0.0, 0.3, -0.15]
+    line = CartesianLineController(
+        model, goal, speed=1.0, acceleration=8.0, joint_velocity_scale=scale
+    )
+
+    def joint_speed() -> tuple[float, float]:
+        return float((np.abs(world.robot.state().dq) / model.v_max).max()), line.rate
+
+    samples = np.array(run(world, line, 1.2, every=0.001, probe=joint_speed))
+    world.robot.set_controller(None)
+    assert line.done
+    assert np.linalg.norm(world.ee_pose()[:3, 3] - goal[:3, 3]) < 1e-3
+    peak, slowest = samples[:, 0].max(), samples[:, 1].min()
+    if scale == 1.0:  # nothing asked past the limits: the plain profile, bit for bit
+        assert peak > 0.85 and slowest == 1.0 and line.lag == 0.0
+    else:
+        assert peak < 0.65 and slowest < 0.7 and line.lag > 0.1
+        assert samples[-1, 1] == 1.0
+
+
+def test_the_rate_limit_that_keeps_direction_scales_the_whole_step() -> None:
+    """A step past the rate limit on one joint: clipped joint by joint, the small changes arrive
+    whole and the torque turns away from the one asked for; kept in direction, every joint gets
+    the same share of its change (the joint controller's: joints 1 and 3 near q2 = 0)."""
+    g = np.zeros(7)
+    ask = np.array([6.0, 0.0, 5.0, 0.5, 0.0, 0.0, 0.0])  # Nm in one 1 ms cycle: 6000 Nm/s
+    clipped = TorqueLimiter(np.full(7, 87.0), 1000.0, 0.001)(ask, g)
+    kept = TorqueLimiter(np.full(7, 87.0), 1000.0, 0.001, keep_direction=True)(ask, g)
+    assert np.allclose(clipped, [1.0, 0.0, 1.0, 0.5, 0.0, 0.0, 0.0])
+    assert np.allclose(kept, ask / 6.0)
+    small = np.array([0.5, -0.2, 0.9, 0.0, 0.1, 0.0, 0.0])  # within the limit: the same
+    assert np.array_equal(
+        TorqueLimiter(np.full(7, 87.0), 1000.0, 0.001, keep_direction=True)(small, g),
+        TorqueLimiter(np.full(7, 87.0), 1000.0, 0.001)(small, g),
+    )

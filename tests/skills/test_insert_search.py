@@ -122,6 +122,22 @@ def test_the_search_starts_once_the_part_rests_with_the_lighter_push(model, conf
     assert pcac.following
 
 
+def test_an_approach_force_pushes_on_the_way_down_and_the_search_force_in_the_spiral(
+    model, configs
+) -> None:
+    """The key's way down at 6 N (a light push left the arm held by its joints' friction in
+    the air), its spiral at 3 N once it rests on the surface."""
+    cell = make_cell(model, configs)
+    node = _insert(cell, search="spiral", search_force=3.0, approach_force=6.0, timeout_s=40.0)
+    node.tick_once()
+    pcac = cell.robot.controller
+    assert pcac.desired_force[Z] == 6.0
+    text = _searching(cell, node)
+    assert text.startswith("search: rested at 0.0 mm with 3.0 N; spiral to r")
+    assert pcac.following
+    assert pcac.desired_force[Z] == 3.0
+
+
 def test_a_drop_ends_the_search_and_the_task_force_pushes_home(model, configs) -> None:
     cell = make_cell(model, configs)
     node = _insert(

@@ -80,6 +80,14 @@ trees:
               # on the cylinder's top, a light spiral in the hole's plane, sized from the
               # belief's uncertainty, until the tip drops into the keyway; the tip meets the
               # cylinder 2.5-9.0 mm below the start (a rest at 0.1 mm is the key in the air).
+              # The way down pushes with the task's 6 N: at the spiral's 3 N the joints'
+              # friction held the key in the air 1.5-2.7 mm below its start (seed 9323, real),
+              # a rest the depth alone cannot tell from the cylinder's (the task's speed limit,
+              # configs/pcac.yaml, keeps the landing as slow as at 3 N). The spiral runs at
+              # 3 mm/s: at 5 mm/s the tip crossed the keyway's +-0.3 mm in 0.1 s while the
+              # friction-held arm came down at 2-3 mm/s, and passed over it within 0.07 mm of
+              # its axis without dropping in (seed 9316); timeout_s covers the slower spiral
+              # to search_radius_max.
               # In, the key is at 23.1-23.6 mm within 0.5 s and creeps on to about 23.8 mm
               # under the wiggle (seed 9306, real): 23.0 mm is in (the turn goes on pressing
               # it home); at 23.8 mm, 2 of the 4 watched (seeds 9300, 9306) timed out 0.1-0.5
@@ -87,8 +95,9 @@ trees:
               - Insert:
                   name: insert
                   params: {pcac: insert_key, z_lim: 0.023, t_lim: 6.0, search: spiral,
-                           search_force: 3.0, search_pitch: 0.0005, search_speed: 0.005,
-                           drop: 0.006, rest_from: 0.001, timeout_s: 28.0}
+                           search_force: 3.0, approach_force: 6.0, search_pitch: 0.0005,
+                           search_speed: 0.003,
+                           drop: 0.006, rest_from: 0.001, timeout_s: 45.0}
   # one attempt of the same insertion, without Algorithm 1 around it (the app baseline,
   # trees/app.yaml): the attempt above, shared by the YAML anchor
   insert_key_once:
