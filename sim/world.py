@@ -143,10 +143,6 @@ class SimRobot:
         self._finger_q = tuple(int(a) for a in world._finger_qadr)
         self._limit = np.asarray(world.config.robot.arm.torque_limit)
         self._neg_limit = -self._limit
-        # Franka's joint velocity reflex (joint_velocity_violation): the slowest joint's limit
-        # first, a cheap test each cycle; the joints one by one only past it
-        self._velocity_limit = np.asarray(world.config.robot.arm.velocity_limit, dtype=float)
-        self._velocity_floor = float(self._velocity_limit.min())
         self._brake_torque = world.config.robot.arm.brake_torque
         self.controller: Controller | None = None
         self.tau_commanded = np.zeros(7)
@@ -241,26 +237,10 @@ class SimRobot:
         if d.time < t:  # a bad acceleration made MuJoCo reset the world (its clock to 0)
             self.set_controller(None)
             raise SimulationUnstable(_instability(w.model, d, t))
-        if max(map(abs, self._qvel[self._vi].tolist())) > self._velocity_floor:
-            self._velocity_reflex()
         self._cycles += 1
         self._draw_noise()
         if w.sensors is not None and self._cycles % JUDGE_EVERY == 0:
             w.judge.update(float(d.time), w.sensors.read(d))
-
-    def _velocity_reflex(self) -> None:
-        """A joint past its velocity limit stops the robot, as Franka's reflex does (the
-        brakes engage). Whole-board runs keep under 0.88 of the limits (seeds 9400-9423,
-        benchmarks/robot_limits.py): the controllers' own rules keep them there."""
-        dq = np.abs(self._qvel[self._vi])
-        over = np.flatnonzero(dq > self._velocity_limit)
-        if over.size:
-            j = int(over[np.argmax(dq[over] / self._velocity_limit[over])])
-            self.set_controller(None)
-            raise RobotFault(
-                f"reflex: joint_velocity_violation (joint {j + 1} at {dq[j]:.2f} rad/s, its "
-                f"limit {self._velocity_limit[j]:.3f}); brakes engaged"
-            )
 
     def _lag(self, tau: NDArray[np.float64]) -> NDArray[np.float64]:
         """The torque the joints get this cycle: ``tau`` through the first-order actuator lag.

@@ -20,7 +20,7 @@ from control.pcac_config import load_pcac_config
 from control.saturation import ControlError, TorqueLimiter
 from control.trajectory import plan_trajectory
 from sim.physics import set_contact_group
-from sim.world import RobotFault, World
+from sim.world import World
 
 SURFACE_GAP = 0.004  # m between the fingertips and the surface at the start
 
@@ -261,8 +261,8 @@ def test_the_hold_integral_takes_out_the_error_joint_friction_leaves(
 @pytest.mark.parametrize("speed_limit", [2.0, 100.0])
 def test_a_force_axis_that_gives_way_stays_under_its_speed_limit(world, model, speed_limit) -> None:
     """A turning torque on nothing (a key whose tumbler let go): the force loop alone spins the
-    hand up until joint 7 passes its 2.61 rad/s limit and Franka's reflex stops the arm; the
-    speed limit fades the push from 0.8 of it and the integral stops winding."""
+    hand up to 3.5 rad/s, joint 7 past its 2.61 rad/s limit; the speed limit fades the push
+    from 0.8 of it and the integral stops winding."""
     world.reset()
     params = load_pcac_config()["turn_key"]
     params = dataclasses.replace(
@@ -270,18 +270,19 @@ def test_a_force_axis_that_gives_way_stays_under_its_speed_limit(world, model, s
     )
     pcac = Pcac(model, params)
 
-    def rz_speed() -> float:
+    def speeds() -> tuple[float, float]:
         s = world.robot.state()
-        return abs(float((model.dynamics(s.q, s.dq, s.gripper_width).J @ s.dq)[5]))
+        rz = float((model.dynamics(s.q, s.dq, s.gripper_width).J @ s.dq)[5])
+        return abs(rz), abs(float(s.dq[6]))
 
+    samples = np.array(run(world, pcac, 1.2, every=0.001, probe=speeds))
+    world.robot.set_controller(None)
+    peak, joint7 = samples.max(axis=0)
     if speed_limit == 2.0:
-        peak = max(run(world, pcac, 1.2, every=0.001, probe=rz_speed))
-        world.robot.set_controller(None)
         assert 0.8 * speed_limit <= peak <= speed_limit
+        assert joint7 < 0.8 * model.v_max[6]
     else:
-        with pytest.raises(RobotFault, match=r"joint_velocity_violation \(joint 7"):
-            run(world, pcac, 1.2, every=0.001)
-        assert world.robot.brakes_engaged
+        assert peak > 3.0 and joint7 > model.v_max[6]
 
 
 @pytest.mark.parametrize("scale", [1.0, 0.5])

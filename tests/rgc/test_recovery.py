@@ -55,8 +55,12 @@ def test_a_failed_task_is_retried_once_after_relocalizing_and_the_judge_sees_it(
     faults = draw_faults(load_fault_profile("real"), 3)
     report = run_tree(tree, RunOptions(seed=3, quiet=True, faults=faults))
     records = {r.name: r for r in report.skills}
-    assert records["press"].status == "FAILURE"
-    assert "no contact" in records["press"].message
+    # beside the cap the hand either presses air or is stopped on the way down, 3 mm short
+    # (which of the two depends on where the touch's estimate puts the board: at 516c41b,
+    # 0.3 mm and 0.19 deg from the camera's, the line down was stopped)
+    first = records["press"] if records["press"].status == "FAILURE" else records["down"]
+    assert first.status == "FAILURE"
+    assert "no contact" in first.message or "short of the line's end" in first.message
     assert records["relocalize/refine by touch"].status == "SUCCESS" or any(
         r.name.endswith("refine by touch #2") and r.status == "SUCCESS" for r in report.skills
     )

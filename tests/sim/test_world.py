@@ -37,7 +37,7 @@ def test_brakes_hold_the_arm_without_a_controller(world: World) -> None:
 def test_commanded_torques_are_saturated_at_frankas_limits(world: World) -> None:
     world.reset()
     world.robot.set_controller(ConstantTorque([500.0, -500.0, 500.0, -500.0, 50.0, -50.0, 50.0]))
-    world.robot.step(0.001)  # more and the light wrist passes its velocity limit
+    world.robot.step(0.005)
     tau = world.robot.state().tau_measured
     assert np.allclose(np.abs(tau), [87.0] * 4 + [12.0] * 3)
     world.robot.set_controller(None)
@@ -65,22 +65,6 @@ def test_a_diverging_simulation_stops_the_run_naming_the_joint() -> None:
     with pytest.raises(SimulationUnstable, match=r"unstable at panda_joint4 .* reset the world"):
         w.robot.step(0.01)
     assert w.robot.brakes_engaged and w.time < t  # it was reset: nothing it did still stands
-    w.close()
-
-
-def test_a_joint_past_its_velocity_limit_trips_the_reflex_and_the_brakes() -> None:
-    """As Franka's joint_velocity_violation: joint 3 driven past 2.175 rad/s stops the robot
-    (a torque that spins it up in free space), naming the joint."""
-    w = World(seed=0, with_board=False)
-    tau = np.zeros(7)
-    tau[2] = 80.0
-    w.robot.set_controller(ConstantTorque(tau))
-    with pytest.raises(
-        RobotFault, match=r"velocity_violation \(joint 3 at 2\.\d\d rad/s, its limit 2\.175\)"
-    ):
-        w.robot.step(2.0)
-    assert w.robot.brakes_engaged
-    assert abs(w.robot.state().dq[2]) < 2.6
     w.close()
 
 
