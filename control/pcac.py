@@ -206,8 +206,10 @@ class Pcac:
         self._f_int_lo, self._f_int_hi = -i_bound, i_bound
         self._stiff_axes = ~self._force_axes
         self._speed_limit = np.asarray(p.speed_limit, dtype=float)
-        self._fade_from = SPEED_FADE_FROM * self._speed_limit
-        self._fade_band = self._speed_limit - self._fade_from
+        fade_from = SPEED_FADE_FROM * self._speed_limit
+        self._fade_band = self._speed_limit - fade_from
+        # where a force axis's fade starts; never on a stiffness axis
+        self._fade_from = np.where(self._force_axes, fade_from, np.inf)
         self._any_force = bool(self._force_axes.any())
         self._any_integral = bool((self._KI > 0.0).any())
         self._KI_dt_mask = (self._KI > 0.0) * dt
@@ -372,7 +374,7 @@ class Pcac:
             )
             f_task = self._kp * f_err + self._ki * self._f_int + self._kd * self._deriv(f_err)
             speed = np.abs(v_task)
-            fast = self._force_axes & (speed > self._fade_from)
+            fast = speed > self._fade_from
             if fast.any():
                 f_task = self._limit_speed(f_task, v_task, speed, fast, f_int)
         else:

@@ -247,8 +247,11 @@ class Skill(PortsMixin, py_trees.behaviour.Behaviour):
             last = limiter.last
             # set and not yet run (a hold set by the skill that just ended): where it would
             # have started from, unless the brakes have since taken over (no torque)
-            runs = np.array_equal(last, s.tau_commanded) if last is not None else None
-            if runs or (runs is None and bool(np.any(s.tau_commanded))):
+            if (
+                np.array_equal(last, s.tau_commanded)
+                if last is not None
+                else bool(np.any(s.tau_commanded))
+            ):
                 return np.array(limiter.previous, dtype=float)
         return s.tau_commanded - self.ctx.model.gravity(s.q, s.gripper_width)
 
