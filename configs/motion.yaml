@@ -15,7 +15,12 @@ joint_controller:
   # integral action while holding the trajectory's end, 1/s (K_I = rate K), limited per joint:
   # joint friction (0.15-0.85 Nm on a Panda, Gaz et al. RA-L 2019) and mass errors leave a
   # steady error K alone cannot remove (0.3 Nm at 50 Nm/rad is 6 mrad on joint 7)
-  hold_integral_rate: 5.0   # 1/s: the error halves in about 0.15 s
+  # 1/s. Measured (issue 15) with those frictions on a 0.3 rad motion (no board): the hand is
+  # within 0.2 mm, still, and stays so 0.34 s after the trajectory's end at 10/s; 0.57 s at
+  # 5/s (the old value), 0.65 s at 20/s and 1.31 s at 40/s, which overshoot in stick-slip.
+  # Over seed 9305's board (real) the joint motions settled 0.12-0.18 s after their end where
+  # 5/s took 0.24-0.28 s.
+  hold_integral_rate: 10.0
   hold_integral_limit: 2.0  # Nm, above the largest friction
 cartesian:
   # the line and arc controllers' hold: integral action once the set point has arrived (the

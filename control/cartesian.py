@@ -5,6 +5,11 @@ DoF on the path parameter), position on the straight line and orientation by the
 (Pinocchio exp/log). Being an impedance, a motion that meets an obstacle pushes with a bounded
 force instead of fighting it: tau = g + eta + J^T (K e + D (v_ref - v)) + nullspace term.
 
+With a final stretch (``final_distance``, ``final_speed``) the profile is two: a transit at
+``speed`` that reaches the stretch's start at its speed, then the stretch at it to rest, its
+ramps as long as the transit's. A descent then crosses the air fast and meets the part as
+slowly as a line all at the final speed would.
+
 Once the set point has arrived, an integral term (``hold_integral_rate`` times K, limited to
 ``hold_integral_limit`` N and a tenth of it in Nm) takes out the steady error that joint
 friction and the model's mass errors leave: on a real arm they are a few newtons at the hand,
@@ -42,6 +47,35 @@ GOVERNOR_DOWN = 20.0
 GOVERNOR_UP = 5.0
 
 
+def _profile(
+    s0: float, s1: float, v_max: float, a_max: float, v0: float = 0.0, v1: float = 0.0
+) -> Trajectory:
+    """A jerk-limited 1-DoF Ruckig profile from ``s0`` at speed ``v0`` to ``s1`` at ``v1``:
+    peak ``v_max``, ``a_max``, its jerk ten times ``a_max`` per second."""
+    inp = InputParameter(1)
+    inp.current_position, inp.target_position = [s0], [s1]
+    inp.current_velocity, inp.target_velocity = [v0], [v1]
+    inp.max_velocity, inp.max_acceleration, inp.max_jerk = [v_max], [a_max], [10.0 * a_max]
+    profile = Trajectory(1)
+    if Ruckig(1).calculate(inp, profile) not in (Result.Working, Result.Finished):
+        raise ValueError("no profile for the line")
+    return profile
+
+
+class ChainedProfile:
+    """Two Ruckig profiles played one after the other, as one (``duration``, ``at_time``)."""
+
+    def __init__(self, first: Trajectory, second: Trajectory) -> None:
+        self.first, self.second = first, second
+        self._t1 = first.duration
+        self.duration = first.duration + second.duration
+
+    def at_time(self, t: float) -> tuple[list[float], list[float], list[float]]:
+        if t < self._t1:
+            return self.first.at_time(t)
+        return self.second.at_time(t - self._t1)
+
+
 class CartesianLineController:
     """Moves the hand from where it is at start to ``base_T_goal``; a `Controller`.
 
@@ -57,6 +91,9 @@ class CartesianLineController:
             second (None: 4 x speed per second, reached in 0.25 s whatever the speed).
         joint_velocity_scale: the share of each joint's velocity limit the set point may ask
             for (the joint trajectories' ``velocity_scale``, configs/motion.yaml).
+        final_distance: the line's last this many m run at no more than ``final_speed`` (a
+            fast transit, a slow arrival); 0: the whole line at ``speed``.
+        final_speed: the arrival's speed, m/s (with ``final_distance``).
     """
 
     def __init__(
@@ -71,9 +108,17 @@ class CartesianLineController:
         hold_integral_limit: float = 10.0,
         acceleration: float | None = None,
         joint_velocity_scale: float = 0.8,
+        final_distance: float = 0.0,
+        final_speed: float | None = None,
     ) -> None:
         if not 0.0 < joint_velocity_scale <= 1.0:
             raise ValueError(f"joint_velocity_scale must be in (0, 1], got {joint_velocity_scale}")
+        if final_distance < 0.0 or (final_distance > 0.0 and not (final_speed or 0.0) > 0.0):
+            raise ValueError(
+                f"final_distance {final_distance} m needs a positive final_speed, got {final_speed}"
+            )
+        self.final_distance = final_distance
+        self.final_speed = final_speed
         self.model = model
         self.goal = np.asarray(base_T_goal, dtype=float)
         self.acceleration = acceleration
@@ -117,12 +162,7 @@ class CartesianLineController:
         # ramps in 0.25 s; with an acceleration, in speed / acceleration (the same path
         # acceleration, acceleration / length, where the translation sets the pace)
         a = 4.0 * v if self.acceleration is None else v * self.acceleration / self.speed
-        inp = InputParameter(1)
-        inp.current_position, inp.target_position = [0.0], [1.0]
-        inp.max_velocity, inp.max_acceleration, inp.max_jerk = [v], [a], [10.0 * a]
-        self._profile = Trajectory(1)
-        if Ruckig(1).calculate(inp, self._profile) not in (Result.Working, Result.Finished):
-            raise ValueError("no profile for the line")
+        self._profile = self._make_profile(length, v, a)
         self.duration = self._profile.duration
         M = self.model.mass_matrix(state.q, state.gripper_width)
         dyn = self.model.dynamics(state.q, state.dq, state.gripper_width)
@@ -131,6 +171,26 @@ class CartesianLineController:
         self.posture = state.q.copy()
         self.t0 = state.t
         self.started = True
+
+    def _make_profile(self, length: float, v: float, a: float) -> Trajectory | ChainedProfile:
+        """The path parameter's profile: one rest-to-rest Ruckig profile at ``v`` (1/s) and
+        ``a`` (1/s^2), or, with a final distance, a transit at ``v`` that arrives at the final
+        stretch's start at its speed, then that stretch at it to rest."""
+        if self.final_distance <= 0.0 or self.final_speed is None:
+            return _profile(0.0, 1.0, v, a)
+        v2 = min(v, self.final_speed / max(length, 1e-9))
+        s1 = 1.0 - self.final_distance / max(length, 1e-9)
+        if v2 >= v or s1 <= 0.0:
+            return _profile(0.0, 1.0, v2, a * v2 / v)
+        transit = _profile(0.0, s1, v, a, v1=v2)
+        low, high = transit.position_extrema[0].min, transit.position_extrema[0].max
+        if low < -1e-9 or high > s1 + 1e-9:
+            # too short a transit to reach the final speed without turning back: all slow
+            return _profile(0.0, 1.0, v2, a * v2 / v)
+        # the arrival's ramps as long as the transit's (its acceleration in the ratio of the
+        # speeds): it stops as gently as a whole line at the final speed would
+        arrival = _profile(s1, 1.0, v2, a * v2 / v, v0=v2)
+        return ChainedProfile(transit, arrival)
 
     def _path(self) -> tuple[float, float]:
         """Length (m) and angle (rad) of the whole motion, for its duration."""

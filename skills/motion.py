@@ -203,6 +203,12 @@ class MoveToTaskPose(JointMotion):
             checks.append(lambda q, _, w=state.gripper_width: not checker.in_collision(q, w))
         if p.approach > 0.0:
             checks.append(lambda q, pose: self._approach_in_reach(q, pose, board))
+        if room != 0.0:
+            # the IK searches on (its seeds, the closed form's q7 samples) for a configuration
+            # with the room: checked only after it, seed 9302's key goal was refused twice
+            # (joint 7 at -1.37 and -1.81 rad) where one with room existed
+            lo7, hi7 = model.q_lower[6] + 0.05, model.q_upper[6] - 0.05
+            checks.append(lambda q, _: lo7 <= q[6] + room <= hi7)
         for pose in candidates:
             rng = np.random.default_rng(round(state.t * 1000))
             accept = None
@@ -329,12 +335,34 @@ class MoveLinearParams(SkillParams):
         "settle: false need not wait for it); the hand where the controller that runs has no "
         "set point",
     )
+    final_distance: float = param(
+        0.0,
+        doc="the line's last this many m at final_speed: a fast transit, a slow arrival where "
+        "the hand may meet what the board estimate got wrong (0: the whole line at speed)",
+        unit="m",
+        lo=0.0,
+        hi=0.5,
+    )
+    final_speed: float | None = param(
+        None,
+        doc="the speed of the line's last final_distance m, below speed",
+        unit="m/s",
+        lo=0.0,
+        hi=0.5,
+        open_lo=True,
+    )
     timeout_s: float = timeout_field(10.0)
 
     def __post_init__(self) -> None:
         # a line of no length is never what a tree means: 0 m was the silent old default
         if self.distance is None:
             raise ValueError("distance: required, the signed length of the line, m")
+        if self.final_distance > 0.0 and self.final_speed is None:
+            raise ValueError("final_distance: needs final_speed, the arrival's speed, m/s")
+        if self.final_speed is not None and self.final_speed >= self.speed:
+            raise ValueError(
+                f"final_speed: {self.final_speed} m/s is not below the line's speed {self.speed}"
+            )
 
 
 @register
@@ -375,6 +403,8 @@ class MoveLinear(Skill):
             hold_integral_rate=hold.hold_integral_rate if p.hold_integral else 0.0,
             hold_integral_limit=hold.hold_integral_limit,
             acceleration=p.acceleration,
+            final_distance=p.final_distance if p.final_speed is not None else 0.0,
+            final_speed=p.final_speed,
         )
         self.set_controller(self.controller)
 

@@ -9,12 +9,17 @@
 #   buttons' approaches stay: 4 cm above the key is inside the planner's keep-out box around
 #   its holder, and 3 cm above a button a line was blocked 6 mm short), and backs off 4 cm after
 #   a task instead of 5-6 cm (the pads are 22 mm tall; the key's bow stands 24 mm);
-# - the motion over the plug or a cell ends as it has played (settle: false, the hand within
-#   1 mm) and the line down starts from its set point (start: set_point), taking out the rest
-#   of its error: joint 7's friction lag had taken 0.2-0.4 s to settle out at each. The default
-#   tree keeps settling: with this in its plug, lid, cells and holes (and even without it in
-#   the key and buttons) it lost 1 board in 24 on the tuning seeds and 1 on 9400-9423, for
-#   1.6-1.9 s on the median trial.
+# - the motion over the key, the plug or a cell ends as it has played (settle: false, the hand
+#   within 1 mm) and the line down starts from its set point (start: set_point), taking out the
+#   rest of its error: joint 7's friction lag had taken 0.2-0.4 s to settle out at each (0.1-0.2
+#   s since the joint hold's integral rate is 10/s; over the key it saved 0.46 s on the tuning
+#   seeds' median). The default tree keeps settling: with this in its plug, lid, cells and holes
+#   (and even without it in the key and buttons) it lost 1 board in 24 on the tuning seeds and
+#   1 on 9400-9423, for 1.6-1.9 s on the median trial. Over a button the same gained nothing
+#   (the line down then waited as long as the motion had), so those settle;
+# - as in taskboard.yaml, the lines down cross the air at 0.3 m/s (3 m/s^2) and meet the part
+#   over their last 1.5-2 cm at the speed the whole line used to run (final_distance,
+#   final_speed), and a lift that a joint motion follows does not wait for the arm to still.
 # The tasks are taskboard.yaml's subtrees, given these picks and retreats; the insertions
 # (Algorithm 1), the lid and the localization are theirs unchanged. The default tree stays
 # taskboard.yaml: `rgc bench rgc:taskboard_fast.yaml` compares the two.
@@ -52,7 +57,9 @@ trees:
                     params: {task: "${button}", height: 0.05, approach: 0.048, symmetric: true,
                              symmetric_policy: fallback}
           - MoveLinear: {name: down to button, params: {axis: z, frame: board, distance: -0.05,
-                                                        speed: 0.1, tolerance: 0.005}}
+                                                        speed: 0.3, acceleration: 3.0,
+                                                        final_distance: 0.015, final_speed: 0.1,
+                                                        tolerance: 0.005}}
           - PressButton: {params: {hold_s: 0.3, reached: 0.8}}
           - MoveLinear: {name: retreat, params: {axis: z, frame: board, distance: 0.04,
                                                  speed: 0.25, acceleration: 2.0, settle: false}}
@@ -69,12 +76,14 @@ trees:
                 - MoveToTaskPose:
                     name: over key
                     params: {task: "${key}", height: 0.06, symmetric: true, wrist_room_deg: -100.0,
-                             nearest: home}
+                             nearest: home, settle: false}
           - MoveLinear: {name: down to key, params: {axis: z, frame: board, distance: -0.06,
-                                                     speed: 0.12, acceleration: 1.0}}
+                                                     speed: 0.3, acceleration: 3.0,
+                                                     final_distance: 0.02, final_speed: 0.12,
+                                                     start: set_point}}
           - Grasp: {name: grasp key, params: {width: 0.003, force: 60.0, eps: 0.0025}}
           - MoveLinear: {name: lift key, params: {axis: z, frame: board, distance: 0.06,
-                                                  speed: 0.2, acceleration: 1.5}}
+                                                  speed: 0.2, acceleration: 1.5, settle: false}}
   fast_pick_plug:
     params: {from: plug_start}
     root:
@@ -90,12 +99,13 @@ trees:
                     params: {task: "${from}", height: 0.04, symmetric: true, nearest: home,
                              settle: false}
           - MoveLinear: {name: down to plug, params: {axis: z, frame: board, distance: -0.04,
-                                                      speed: 0.12, acceleration: 1.0,
+                                                      speed: 0.3, acceleration: 3.0,
+                                                      final_distance: 0.02, final_speed: 0.12,
                                                       start: set_point}}
           - Grasp: {name: grasp plug, params: {width: 0.012, force: 60.0, eps: 0.002}}
           - PullOut: {name: pull plug, params: {distance: 0.02}}
           - MoveLinear: {name: lift plug, params: {axis: z, frame: board, distance: 0.04,
-                                                   speed: 0.2, acceleration: 1.5}}
+                                                   speed: 0.2, acceleration: 1.5, settle: false}}
   fast_pick_cell:
     params: {cell: battery_1, turns: []}
     root:
@@ -111,9 +121,10 @@ trees:
                     params: {task: "${cell}", height: 0.05, turns_deg: "${turns}", symmetric: true,
                              symmetric_policy: fallback, settle: false}
           - MoveLinear: {name: down to cell, params: {axis: z, frame: board, distance: -0.05,
-                                                      speed: 0.12, acceleration: 1.0,
+                                                      speed: 0.3, acceleration: 3.0,
+                                                      final_distance: 0.02, final_speed: 0.12,
                                                       start: set_point}}
           - Grasp: {name: grasp cell, params: {width: 0.0145, force: 30.0, eps: 0.002}}
           - PullOut: {name: pull cell, params: {distance: 0.03, force: 10.0}}
           - MoveLinear: {name: lift cell, params: {axis: z, frame: board, distance: 0.03,
-                                                   speed: 0.2, acceleration: 1.5}}
+                                                   speed: 0.2, acceleration: 1.5, settle: false}}

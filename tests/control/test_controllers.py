@@ -233,7 +233,7 @@ def test_non_finite_inputs_raise_before_reaching_the_robot(model, field: str, ba
             controller.compute(state)
 
 
-@pytest.mark.parametrize("rate", [0.0, 5.0])
+@pytest.mark.parametrize("rate", [0.0, 10.0])
 def test_the_hold_integral_takes_out_the_error_joint_friction_leaves(
     model: RobotModel, rate: float
 ) -> None:
@@ -329,3 +329,62 @@ def test_the_rate_limit_that_keeps_direction_scales_the_whole_step() -> None:
         TorqueLimiter(np.full(7, 87.0), 1000.0, 0.001, keep_direction=True)(small, g),
         TorqueLimiter(np.full(7, 87.0), 1000.0, 0.001)(small, g),
     )
+
+
+def test_a_line_with_a_final_stretch_arrives_slowly_after_a_fast_transit(world, model) -> None:
+    """A 5 cm descent at 0.3 m/s whose last 1.5 cm run at 0.1 m/s: the hand passes 0.15 m/s in
+    the transit, keeps under 0.1 m/s (and the impedance's lag) over the last 1.5 cm, ends at
+    the goal, and takes under two thirds of the line all at 0.1 m/s on its default ramp."""
+    world.reset()
+    start = world.ee_pose().copy()
+    goal = start.copy()
+    goal[2, 3] -= 0.05
+    line = CartesianLineController(
+        model, goal, speed=0.3, acceleration=3.0, final_distance=0.015, final_speed=0.1
+    )
+
+    def hand() -> tuple[float, float]:
+        s = world.robot.state()
+        v = model.dynamics(s.q, s.dq, s.gripper_width).J @ s.dq
+        return float(start[2, 3] - world.ee_pose()[2, 3]), float(np.linalg.norm(v[:3]))
+
+    samples = np.array(run(world, line, 0.8, every=0.001, probe=hand))
+    world.robot.set_controller(None)
+    assert line.done
+    assert np.linalg.norm(world.ee_pose()[:3, 3] - goal[:3, 3]) < 1e-3
+    travelled, speed = samples[:, 0], samples[:, 1]
+    assert speed[travelled < 0.035].max() > 0.15
+    assert speed[travelled > 0.037].max() < 0.11  # 2 mm past the stretch's start: the lag
+    # the set point comes to rest on a ramp, not a step: the hand is slowing in the last
+    # 10 ms of the profile and ends the line still
+    end = round(line.duration / 0.001)
+    assert speed[end - 10] < 0.03 and speed[-1] < 0.005
+    slow = CartesianLineController(model, goal, speed=0.1)  # its default ramp
+    slow._start(world.robot.state(), start[:3, 3], start[:3, :3])
+    assert line.duration < 0.65 * slow.duration
+
+
+def test_a_final_stretch_needs_a_speed_and_a_line_too_short_for_it_runs_slow(model) -> None:
+    with pytest.raises(ValueError, match="final_speed"):
+        CartesianLineController(model, np.eye(4), speed=0.3, final_distance=0.01)
+    line = CartesianLineController(
+        model, np.eye(4), speed=0.3, acceleration=2.0, final_distance=0.004, final_speed=0.1
+    )
+    profile = line._make_profile(0.005, 0.3 / 0.005, 0.3 / 0.005 * 2.0 / 0.3)
+    t = np.arange(0.0, profile.duration, 0.001)
+    ds = np.array([profile.at_time(x)[1][0] for x in t]) * 0.005
+    assert ds.max() <= 0.1 + 1e-9  # 1 mm of transit cannot reach 0.1 m/s and stop: all slow
+
+
+def test_a_final_stretch_is_a_transit_into_a_slow_arrival_that_ends_at_rest(model) -> None:
+    line = CartesianLineController(
+        model, np.eye(4), speed=0.3, acceleration=3.0, final_distance=0.015, final_speed=0.1
+    )
+    length = 0.05
+    profile = line._make_profile(length, 0.3 / length, 3.0 / length)
+    t, dt = np.linspace(0.0, profile.duration, 1001, retstep=True)
+    s, ds, dds = (np.array([profile.at_time(x)[i][0] for x in t]) for i in range(3))
+    assert np.all(np.diff(s) >= 0.0) and abs(s[-1] - 1.0) < 1e-9
+    assert ds.max() * length > 0.15 and ds[s > 0.7].max() * length <= 0.1 + 1e-9
+    assert abs(ds[-1]) < 1e-9 and abs(dds[-1]) < 1e-6  # at rest, not stopped by a step
+    assert np.abs(np.diff(ds)).max() * length < 3.0 * dt * 1.01  # within the acceleration

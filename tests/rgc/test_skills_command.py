@@ -136,6 +136,15 @@ def test_move_linear_params_need_a_distance() -> None:
     assert MoveLinearParams(distance=0.0).distance == 0.0
 
 
+def test_a_final_stretch_needs_a_speed_below_the_lines() -> None:
+    with pytest.raises(ValueError, match="final_distance: needs final_speed"):
+        MoveLinearParams(distance=-0.05, final_distance=0.01)
+    with pytest.raises(ValueError, match=r"final_speed: 0\.3 m/s is not below the line's speed"):
+        MoveLinearParams(distance=-0.05, speed=0.3, final_distance=0.01, final_speed=0.3)
+    p = MoveLinearParams(distance=-0.05, speed=0.3, final_distance=0.01, final_speed=0.1)
+    assert (p.final_distance, p.final_speed) == (0.01, 0.1)
+
+
 @pytest.mark.parametrize("name", sorted(_params_classes()))
 def test_every_parameter_has_a_meaning_and_a_unit(name: str) -> None:
     for f in dataclasses.fields(_params_classes()[name]):

@@ -162,6 +162,27 @@ def test_an_approach_out_of_reach_refuses_the_goal(model, configs, approach, rea
         assert cell.observer.controllers == []
 
 
+def test_the_wrist_room_is_searched_for_not_only_checked(model, configs) -> None:
+    """A room that the IK's nearest solution lacks (its joint 7 0.3 rad too low for it): the
+    IK searches on (seeds, the closed form's q7 samples) for one that has it, where the room
+    used to be checked only after it and the goal refused."""
+    plain = make_cell(model, configs)
+    node = _to_task(plain, task="key", height=0.06, planned=False)
+    node.tick_once()
+    q7 = _jtc(plain).trajectory.q[-1][6]
+    lo7 = model.q_lower[6] + 0.05
+    room = lo7 - (q7 + 0.3)  # rad, negative: towards the lower limit
+    Blackboard.clear()
+    cell = make_cell(model, configs)
+    node = _to_task(
+        cell, task="key", height=0.06, planned=False, wrist_room_deg=float(np.degrees(room))
+    )
+    assert tick(node, cell.robot, max_ticks=3) == Status.RUNNING
+    q_goal = _jtc(cell).trajectory.q[-1]
+    assert q_goal[6] + room >= lo7 - 1e-9
+    _assert_pose_near(model.fk(q_goal), node.goal_pose, mm=0.05)
+
+
 def test_move_to_task_pose_without_a_board_pose_fails_naming_the_port(model, configs) -> None:
     cell = make_cell(model, configs)
     node = _to_task(cell, board=None, task="button_blue", planned=False)

@@ -14,20 +14,25 @@ trees:
               name: over tab
               params: {task: battery_lid, height: 0.05, nearest: home, symmetric: true,
                        symmetric_policy: fallback}
-          # the fingertips end on the lid around the tab: no integral pushing on through it
+          # the fingertips end on the lid around the tab: no integral pushing on through it.
+          # The last 1.5 cm at 0.1 m/s, as the whole line was (0.85 s; now 0.5 s)
           - MoveLinear: {name: down to tab, params: {axis: z, frame: board, distance: -0.05,
-                                                    speed: 0.1, hold_integral: false}}
+                                                    speed: 0.3, acceleration: 3.0,
+                                                    final_distance: 0.015, final_speed: 0.1,
+                                                    hold_integral: false}}
           - Grasp: {name: grasp tab, params: {width: 0.020, force: 10.0, eps: 0.002}}
-          # the latch: push the tab 4 mm towards the hinge, then turn the lid about it
+          # the latch: push the tab 4 mm towards the hinge, then turn the lid about it. At
+          # 1 cm/s reached in 0.05 s: the default ramp (4 x speed per second, 0.25 s each way)
+          # made the 4 mm take 0.75 s
           - MoveLinear: {name: unlatch, params: {axis: y, frame: board, distance: 0.004,
-                                                 speed: 0.01}}
+                                                 speed: 0.01, acceleration: 0.2}}
           # past vertical, where gravity keeps the lid open. The pinch across the tab's ends
           # is a pivot parallel to the hinge: the hand keeps looking down and the tab turns
-          # between the fingers.
+          # between the fingers. At 0.12 m/s (1.2 s; 0.08 m/s took 1.6 s).
           - MoveArc:
               name: lift lid
               params: {pivot: [0.040, 0.0, 0.0255], axis: [-1.0, 0.0, 0.0], angle_deg: 108.0,
-                       turn_hand: false, tolerance: 0.01, speed: 0.08}
+                       turn_hand: false, tolerance: 0.01, speed: 0.12}
           # 10 mm clear of the tab's ends (20 mm between the fingers) on either side: enough to
           # back off straight up (fully open, 0.08 m, took 0.6 s)
           - GripperMove: {name: release tab, params: {width: 0.04, speed: 0.1}}
@@ -88,12 +93,16 @@ trees:
               name: over cell
               params: {task: "${cell}", height: 0.08, turns_deg: "${turns}", symmetric: true,
                        symmetric_policy: fallback}
+          # the last 2 cm, where the pads pass the cell's top, at 0.12 m/s as the whole line
+          # was (0.88 s; now 0.58 s)
           - MoveLinear: {name: down to cell, params: {axis: z, frame: board, distance: -0.08,
-                                                      speed: 0.12, acceleration: 1.0}}
+                                                      speed: 0.3, acceleration: 3.0,
+                                                      final_distance: 0.02, final_speed: 0.12}}
           - Grasp: {name: grasp cell, params: {width: 0.0145, force: 30.0, eps: 0.002}}
           - PullOut: {name: pull cell, params: {distance: 0.03, force: 10.0}}
+          # a joint motion follows (over the hole), from wherever the arm is: no settling
           - MoveLinear: {name: lift cell, params: {axis: z, frame: board, distance: 0.03,
-                                                   speed: 0.2, acceleration: 1.5}}
+                                                   speed: 0.2, acceleration: 1.5, settle: false}}
   insert_cell:
     params: {hole: storage_1}
     root:
@@ -114,6 +123,9 @@ trees:
                   name: over hole
                   ports: {offset: "{cell_offset}"}
                   params: {task: "${hole}", height: 0.045, symmetric: true}
+              # on the default ramp (0.25 s each way): reached in 0.05 s (acceleration 1.0, 0.22
+              # s less), seed 9322's cell 2 landed on the hole's rim and never rested, in both
+              # trees (tuning seeds)
               - MoveLinear: {name: pre-insertion, params: {axis: z, frame: board,
                                                           distance: -0.013, speed: 0.05}}
               # a light spiral on the hole's rim until the cell drops in (a cell shifts in

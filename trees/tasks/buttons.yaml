@@ -20,7 +20,9 @@ trees:
           # known by touch), so its integral may take out the few mm that the arm's friction
           # leaves sideways (a press 2.6 mm off the cap's centre lands a pad on the bezel, the
           # switch short of closing); the press goes on until it feels the cap
-          - MoveLinear: {params: {axis: z, frame: board, distance: -0.05, speed: 0.1,
+          # the last 1.5 cm at 0.1 m/s, as the whole line was (0.85 s; now 0.5 s)
+          - MoveLinear: {params: {axis: z, frame: board, distance: -0.05, speed: 0.3,
+                                  acceleration: 3.0, final_distance: 0.015, final_speed: 0.1,
                                   tolerance: 0.005}}
           - PressButton: {params: {force: "${force}", hold_s: 0.3, reached: 0.8}}
           - MoveLinear: {name: retreat, params: {axis: z, frame: board, distance: 0.05,

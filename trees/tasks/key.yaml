@@ -56,11 +56,15 @@ trees:
               name: over key
               params: {task: "${key}", height: 0.06, symmetric: true, wrist_room_deg: -100.0,
                        nearest: home}
+          # the last 2 cm, where the fingers pass the bow (24 mm tall), at 0.12 m/s as the
+          # whole line was (0.72 s; now 0.52 s)
           - MoveLinear: {name: down to key, params: {axis: z, frame: board, distance: -0.06,
-                                                     speed: 0.12, acceleration: 1.0}}
+                                                     speed: 0.3, acceleration: 3.0,
+                                                     final_distance: 0.02, final_speed: 0.12}}
           - Grasp: {name: grasp key, params: {width: 0.003, force: 60.0, eps: 0.0025}}
+          # a joint motion follows, from wherever the arm is: no settling
           - MoveLinear: {name: lift key, params: {axis: z, frame: board, distance: 0.06,
-                                                  speed: 0.2, acceleration: 1.5}}
+                                                  speed: 0.2, acceleration: 1.5, settle: false}}
   insert_key:
     params: {lock: keyhole}
     root:

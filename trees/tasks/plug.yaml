@@ -51,12 +51,15 @@ trees:
           - MoveToTaskPose:
               name: over plug
               params: {task: "${from}", height: 0.06, symmetric: true, nearest: home}
+          # the last 2 cm, where the fingers pass the plug, at 0.12 m/s as the whole line was
           - MoveLinear: {name: down to plug, params: {axis: z, frame: board, distance: -0.06,
-                                                      speed: 0.12, acceleration: 1.0}}
+                                                      speed: 0.3, acceleration: 3.0,
+                                                      final_distance: 0.02, final_speed: 0.12}}
           - Grasp: {name: grasp plug, params: {width: 0.012, force: 60.0, eps: 0.002}}
           - PullOut: {name: pull plug, params: {distance: 0.02}}
+          # a joint motion follows, from wherever the arm is: no settling
           - MoveLinear: {name: lift plug, params: {axis: z, frame: board, distance: 0.04,
-                                                   speed: 0.2, acceleration: 1.5}}
+                                                   speed: 0.2, acceleration: 1.5, settle: false}}
   insert_plug:
     params: {to: plug_target}
     root:
