@@ -220,7 +220,10 @@ class MoveToTaskPose(JointMotion):
             try:
                 q = solve_ik(model, pose, q_ref, self.ctx.motion.ik, rng=rng, accept=accept).q
             except IkError as exc:
-                reasons.append(str(exc))
+                asked = (
+                    f" (each needs {p.wrist_room_deg:g} deg of joint 7's travel)" if room else ""
+                )
+                reasons.append(str(exc) + asked)
                 continue
             if not model.q_lower[6] + 0.05 <= q[6] + room <= model.q_upper[6] - 0.05:
                 reasons.append(f"joint 7 at {q[6]:.2f} rad leaves no {p.wrist_room_deg:g} deg")

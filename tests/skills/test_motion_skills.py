@@ -181,6 +181,12 @@ def test_the_wrist_room_is_searched_for_not_only_checked(model, configs) -> None
     q_goal = _jtc(cell).trajectory.q[-1]
     assert q_goal[6] + room >= lo7 - 1e-9
     _assert_pose_near(model.fk(q_goal), node.goal_pose, mm=0.05)
+    # more room than joint 7 has (5.8 rad): refused, saying what was asked
+    Blackboard.clear()
+    cell = make_cell(model, configs)
+    node = _to_task(cell, task="key", height=0.06, planned=False, wrist_room_deg=-290.0)
+    assert tick(node, cell.robot, max_ticks=3) == Status.FAILURE
+    assert "each needs -290 deg of joint 7's travel" in cell.ctx.records["to_task"].message
 
 
 def test_move_to_task_pose_without_a_board_pose_fails_naming_the_port(model, configs) -> None:
