@@ -28,11 +28,13 @@ trees:
                                                  speed: 0.01, acceleration: 0.2}}
           # past vertical, where gravity keeps the lid open. The pinch across the tab's ends
           # is a pivot parallel to the hinge: the hand keeps looking down and the tab turns
-          # between the fingers. At 0.12 m/s (1.2 s; 0.08 m/s took 1.6 s).
+          # between the fingers. At 0.12 m/s (1.2 s, 0.4 s less) seed 3's (ideal) motion over
+          # cell 1 was then held up 14 mm short, the lid not where the planner had it (not
+          # diagnosed): 0.08 m/s.
           - MoveArc:
               name: lift lid
               params: {pivot: [0.040, 0.0, 0.0255], axis: [-1.0, 0.0, 0.0], angle_deg: 108.0,
-                       turn_hand: false, tolerance: 0.01, speed: 0.12}
+                       turn_hand: false, tolerance: 0.01, speed: 0.08}
           # 10 mm clear of the tab's ends (20 mm between the fingers) on either side: enough to
           # back off straight up (fully open, 0.08 m, took 0.6 s)
           - GripperMove: {name: release tab, params: {width: 0.04, speed: 0.1}}
@@ -100,9 +102,8 @@ trees:
                                                       final_distance: 0.02, final_speed: 0.12}}
           - Grasp: {name: grasp cell, params: {width: 0.0145, force: 30.0, eps: 0.002}}
           - PullOut: {name: pull cell, params: {distance: 0.03, force: 10.0}}
-          # a joint motion follows (over the hole), from wherever the arm is: no settling
           - MoveLinear: {name: lift cell, params: {axis: z, frame: board, distance: 0.03,
-                                                   speed: 0.2, acceleration: 1.5, settle: false}}
+                                                   speed: 0.2, acceleration: 1.5}}
   insert_cell:
     params: {hole: storage_1}
     root:

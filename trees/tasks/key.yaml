@@ -62,9 +62,8 @@ trees:
                                                      speed: 0.3, acceleration: 3.0,
                                                      final_distance: 0.02, final_speed: 0.12}}
           - Grasp: {name: grasp key, params: {width: 0.003, force: 60.0, eps: 0.0025}}
-          # a joint motion follows, from wherever the arm is: no settling
           - MoveLinear: {name: lift key, params: {axis: z, frame: board, distance: 0.06,
-                                                  speed: 0.2, acceleration: 1.5, settle: false}}
+                                                  speed: 0.2, acceleration: 1.5}}
   insert_key:
     params: {lock: keyhole}
     root:

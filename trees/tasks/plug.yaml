@@ -57,9 +57,10 @@ trees:
                                                       final_distance: 0.02, final_speed: 0.12}}
           - Grasp: {name: grasp plug, params: {width: 0.012, force: 60.0, eps: 0.002}}
           - PullOut: {name: pull plug, params: {distance: 0.02}}
-          # a joint motion follows, from wherever the arm is: no settling
+          # settled, though a joint motion follows: unsettled (as the fast tree's), seed 0's plug
+          # (ideal) jammed 0.5 mm short in all 16 attempts where it went in at the 6th
           - MoveLinear: {name: lift plug, params: {axis: z, frame: board, distance: 0.04,
-                                                   speed: 0.2, acceleration: 1.5, settle: false}}
+                                                   speed: 0.2, acceleration: 1.5}}
   insert_plug:
     params: {to: plug_target}
     root:
