@@ -19,7 +19,10 @@
 #   (the line down then waited as long as the motion had), so those settle;
 # - as in taskboard.yaml, the lines down cross the air at 0.3 m/s (3 m/s^2) and meet the part
 #   over their last 1.5-2 cm at the speed the whole line used to run (final_distance,
-#   final_speed), and a lift that a joint motion follows does not wait for the arm to still.
+#   final_speed);
+# - a lift that a joint motion follows does not wait for the arm to still (0.2 s each). The
+#   default tree's lifts settle: unsettled, its plug (seed 0, ideal) jammed 0.5 mm short in
+#   every attempt.
 # The tasks are taskboard.yaml's subtrees, given these picks and retreats; the insertions
 # (Algorithm 1), the lid and the localization are theirs unchanged. The default tree stays
 # taskboard.yaml: `rgc bench rgc:taskboard_fast.yaml` compares the two.
