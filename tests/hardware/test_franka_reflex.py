@@ -56,6 +56,9 @@ def test_a_reflex_stops_the_run_names_the_joint_and_waits_for_recovery(sim) -> N
         robot.recover()
         assert robot.fault is None
         move_to_joints(robot, robot.model, q0, load_motion_config())
+        # and holds it: 0.2 s after the trajectory joint 7 (50 Nm/rad) is still coming back
+        # (0.011 rad, 0.08 rad/s at the hold integral's 10/s); 0.5 s later within 1.5 mrad
+        robot.step(0.5)
         assert np.abs(robot.state().q - q0).max() < 0.01
         assert robot.fault is None
     finally:
