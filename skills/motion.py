@@ -406,7 +406,7 @@ class MoveLinear(Skill):
             hold_integral_rate=hold.hold_integral_rate if p.hold_integral else 0.0,
             hold_integral_limit=hold.hold_integral_limit,
             acceleration=p.acceleration,
-            final_distance=p.final_distance if p.final_speed is not None else 0.0,
+            final_distance=p.final_distance,
             final_speed=p.final_speed,
         )
         self.set_controller(self.controller)
