@@ -34,8 +34,9 @@ from numpy.typing import NDArray
 from ruckig import InputParameter, Result, Ruckig, Trajectory
 
 from control.interfaces import RobotState
+from control.kernels import arc_reference, line_reference, line_torque
 from control.model import Dynamics, RobotModel
-from control.saturation import TorqueLimiter, check_state, solve
+from control.saturation import TorqueLimiter, check_state
 
 Vec = NDArray[np.float64]
 Mat = NDArray[np.float64]
@@ -45,6 +46,8 @@ Mat = NDArray[np.float64]
 #: impedance follows without a kick
 GOVERNOR_DOWN = 20.0
 GOVERNOR_UP = 5.0
+#: the damping of the Jacobian's pseudo-inverse, (J J^T + _EPS I)^-1 J
+_EPS = 1e-6
 
 
 def _profile(
@@ -129,7 +132,7 @@ class CartesianLineController:
         #: when it ends (whatever comes next may push the hand on purpose: a grasp, a press)
         self.integrating = True
         self.speed = speed
-        self.K = np.array([stiffness[0]] * 3 + [stiffness[1]] * 3)
+        self.K = np.array([stiffness[0]] * 3 + [stiffness[1]] * 3, dtype=float)
         self.dt = dt
         self.limiter = TorqueLimiter(
             model.tau_max, model.arm.torque_rate_limit, dt, previous_user_torque
@@ -145,7 +148,6 @@ class CartesianLineController:
         self._inv_v_max = 1.0 / np.asarray(model.v_max, dtype=float)
         self.duration = 0.0
         self.error = np.zeros(6)
-        self._eps6 = 1e-6 * np.eye(6)
         self.dyn: Dynamics | None = None
 
     @property
@@ -198,9 +200,7 @@ class CartesianLineController:
 
     def reference(self, s: float, ds: float) -> tuple[Vec, Mat, Vec]:
         """Set point at path parameter s in [0, 1] moving at ds 1/s: p, R, twist (base)."""
-        p_ref = self.p0 + s * self.dp
-        R_ref = self.R0.dot(pin.exp3(s * self.w))
-        return p_ref, R_ref, np.concatenate((ds * self.dp, self.R0.dot(ds * self.w)))
+        return line_reference(self.p0, self.dp, self.R0, self.w, s, ds)
 
     def compute(self, state: RobotState) -> Vec:
         check_state(state)
@@ -209,45 +209,22 @@ class CartesianLineController:
         if not self.started:
             self._start(state, dyn.p, dyn.R)
         self.t = state.t - self.t0 - self.lag
-        s, ds, _ = self._profile.at_time(min(self.t, self.duration))
-        s, ds = s[0], (ds[0] if self.t < self.duration else 0.0)
+        moving = self.t < self.duration
+        s, ds, _ = self._profile.at_time(self.t if moving else self.duration)
+        s, ds = s[0], (ds[0] if moving else 0.0)
         p_ref, R_ref, v_ref = self.reference(s, ds)
-        J = dyn.J
-        X = solve(J.dot(J.T) + self._eps6, J)  # (J^T)^+, 6x7; its transpose is J^+
-        if ds != 0.0:
-            v_ref = self._govern(v_ref, X)
-        elif self.rate != 1.0:
-            self.rate = 1.0
-        # ndarray.dot, not @: the same BLAS products at a third of matmul's call overhead
-        e = np.concatenate((p_ref - dyn.p, dyn.R.dot(pin.log3(dyn.R.T.dot(R_ref)))))
-        self.error = e
-        F = self.K * e + self.D * (v_ref - J.dot(state.dq))
-        if self.t >= self.duration and self.K_I_rate > 0.0:
-            if self.integrating:
-                self._integral = np.clip(
-                    self._integral + self.K_I_rate * self.K * e * self.dt,
-                    -self._i_limit,
-                    self._i_limit,
-                )
-            F = F + self._integral
-        tau_null = 10.0 * (self.posture - state.q) - 2.0 * state.dq
-        tau_user = dyn.eta + (F - X.dot(tau_null)).dot(J) + tau_null  # J^T (F - X tau_null)
+        # the governor (see the module), the error, the impedance, the hold's integral and
+        # the nullspace term J^T (F - X tau_null) + tau_null, in one compiled call
+        tau_user, self.error, self.rate, lost, self._integral = line_torque(
+            dyn.J, dyn.p, dyn.R, dyn.eta, state.q, state.dq, p_ref, R_ref, v_ref,
+            self.K, self.D, self.posture, _EPS, ds != 0.0,
+            self.rate, self._share, self._inv_v_max, GOVERNOR_DOWN * self.dt,
+            GOVERNOR_UP * self.dt, not moving and self.K_I_rate > 0.0, self.integrating,
+            self._integral, self.K_I_rate * self.dt, self._i_limit,
+        )  # fmt: skip
+        if lost:
+            self.lag += lost * self.dt
         return self.limiter(tau_user, dyn.g)
-
-    def _govern(self, v_full: Vec, X: Mat) -> Vec:
-        """The set point's twist this cycle: ``v_full`` (the profile's at full rate) times the
-        rate that keeps J^+ v_ref within the joints' share of their limits; the profile's
-        time advances by that rate from the next cycle."""
-        need = float((np.abs(v_full.dot(X)) * self._inv_v_max).max())  # of the limits
-        target = self._share / need if need > self._share else 1.0
-        rate = self.rate
-        if target != rate:
-            rate = min(max(target, rate - GOVERNOR_DOWN * self.dt), rate + GOVERNOR_UP * self.dt)
-            self.rate = rate
-        if rate == 1.0:
-            return v_full
-        self.lag += (1.0 - rate) * self.dt
-        return v_full * rate
 
     def position_error(self) -> float:
         """Distance of the hand from the current set point, m."""
@@ -309,10 +286,6 @@ class CartesianArcController(CartesianLineController):
         super()._start(state, p, R)
 
     def reference(self, s: float, ds: float) -> tuple[Vec, Mat, Vec]:
-        Rs = pin.exp3(s * self.angle * self.axis)
-        p_ref = self.pivot + Rs @ (self.p0 - self.pivot)
-        omega = ds * self.angle * self.axis
-        v = np.cross(omega, p_ref - self.pivot)
-        if not self.turn_hand:
-            return p_ref, self.R0, np.concatenate((v, np.zeros(3)))
-        return p_ref, Rs @ self.R0, np.concatenate((v, omega))
+        return arc_reference(
+            self.pivot, self.axis, self.angle, self.p0, self.R0, s, ds, self.turn_hand
+        )

@@ -19,6 +19,7 @@ from numpy.typing import NDArray
 
 from control.cartesian import CartesianLineController
 from control.interfaces import RobotState
+from control.kernels import along_line
 from control.model import RobotModel
 from control.observer import MomentumObserver
 
@@ -27,6 +28,8 @@ Mat = NDArray[np.float64]
 
 #: the hand counts as stopped below this fraction of the set speed
 _STOPPED = 0.25
+#: the damping of the wrench's least squares (MomentumObserver.wrench's)
+_WRENCH_DAMPING = 1e-6
 
 
 class GuardedLineController(CartesianLineController):
@@ -100,14 +103,12 @@ class GuardedLineController(CartesianLineController):
         if self._u is None:
             self._u = self.dp / max(float(np.linalg.norm(self.dp)), 1e-9)
         u = self._u
-        F_ext = MomentumObserver.wrench(dyn.J, tau_ext)
-        self.applied_force = float(-F_ext[:3] @ u)
+        self.applied_force, speed = along_line(dyn.J, tau_ext, state.dq, u, _WRENCH_DAMPING)
         if self.contact_pose is not None:
             return tau
         # a contact stops the hand while the set point goes on. The force alone is not
         # enough: the estimate also holds the joints' friction (near the base, many newtons at
         # the hand), which only slows the hand. The contact is where the hand stopped.
-        speed = float((dyn.J[:3] @ state.dq) @ u)
         if self.applied_force < self.threshold or speed >= _STOPPED * self.speed:
             self._above_since = None
         elif self._above_since is None:

@@ -22,11 +22,12 @@ The iteration measures its errors in plain Python (``math.hypot``), not with
 that lets go of the GIL and takes it back every few microseconds starves a thread that waits
 for it (CPython gives the lock to a waiter only when no switch happened during its wait). A
 1 kHz control thread beside an IK solve got the GIL 10-60 times per second that way
-(benchmarks/franka_loop.py, tests/control/test_gil_share.py). For the same reason its products
-are ``@`` (numpy's matmul, which keeps the GIL at these sizes), not ``ndarray.dot`` (which lets
-go of it around its BLAS call): with ``dot`` the 1 kHz thread beside a solve ran at 125-145 Hz
-on numpy 2.4.6, with ``@`` at 1160-1170 Hz (a bare loop: 1180); the products are bit for bit
-the same (150 goals: the same solutions and iterations).
+(benchmarks/franka_loop.py, tests/control/test_gil_share.py). For the same reason the step's
+linear algebra is compiled (control.kernels.ik_step, which keeps the GIL), not NumPy products:
+``ndarray.dot`` lets go of the GIL around its BLAS call (with it the 1 kHz thread beside a
+solve ran at 125-145 Hz on numpy 2.4.6, with ``@`` at 1160-1170 Hz; a bare loop: 1180). The
+compiled step costs a fifth of the NumPy one's and sums in another order: the same solutions
+to rounding.
 """
 
 from __future__ import annotations
@@ -41,9 +42,9 @@ from numpy.typing import NDArray
 
 from configs.errors import InputError
 from control.analytic_ik import franka_ik
+from control.kernels import ik_step
 from control.model import N_ARM, RobotModel
 from control.motion_config import IkParams
-from control.saturation import solve_vector
 
 Vec = NDArray[np.float64]
 PANDA_REACH = 0.855  # m from joint 2 to the flange, for the error message
@@ -79,7 +80,6 @@ def _solve_from(
     q[:N_ARM] = q_seed
     q[N_ARM:] = 0.04
     lam = p.damping
-    eye6 = np.eye(6)
     e_pos = e_rot = math.inf
     still = 0  # iterations in a row that moved no joint by _STUCK_STEP
     for it in range(1, p.max_iterations + 1):
@@ -91,13 +91,9 @@ def _solve_from(
         if e_pos < p.position_tolerance and e_rot < p.rotation_tolerance:
             return IkSolution(q[:N_ARM].copy(), e_pos, e_rot, it)
         J = pin.computeFrameJacobian(m, d, q, fid, pin.LOCAL)[:, :N_ARM]
-        J = -pin.Jlog6(iMd.inverse()) @ J
-        # Levenberg-Marquardt-like damping grows with the error (robust far from the goal).
-        A = J @ J.T + (lam + 1e-3 * float(err @ err)) * eye6
-        dq = -(solve_vector(A, err) @ J)  # -J^T A^-1 err
-        step = min(1.0, 0.5 / max(max(map(abs, dq.tolist())), 1e-12))  # at most 0.5 rad a step
-        q_next = np.minimum(np.maximum(q[:N_ARM] + step * dq, lo), hi)  # np.clip's result
-        moved = max(map(abs, (q_next - q[:N_ARM]).tolist()))
+        # Levenberg-Marquardt-like damping grows with the error (robust far from the goal);
+        # at most 0.5 rad a step (control.kernels.ik_step)
+        q_next, moved = ik_step(err, pin.Jlog6(iMd.inverse()), J, lam, q[:N_ARM], lo, hi)
         q[:N_ARM] = q_next
         still = still + 1 if moved < _STUCK_STEP else 0
         if still >= _STUCK_ITERATIONS:

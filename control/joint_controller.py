@@ -32,6 +32,7 @@ import pinocchio as pin
 from numpy.typing import NDArray
 
 from control.interfaces import RobotState
+from control.kernels import joint_torque
 from control.model import N_ARM, RobotModel
 from control.motion_config import JointControllerParams
 from control.saturation import TorqueLimiter, check_state
@@ -80,7 +81,7 @@ class JointTrajectoryController:
     ) -> None:
         self.model = model
         self.trajectory = trajectory
-        self.K = np.asarray(params.stiffness)
+        self.K = np.asarray(params.stiffness, dtype=float)
         self._zeta = params.damping_ratio
         self.D: Vec | None = None
         self.limiter = TorqueLimiter(
@@ -98,6 +99,7 @@ class JointTrajectoryController:
         self.K_I = self.K * params.hold_integral_rate
         self._i_limit = params.hold_integral_limit
         self._integral = np.zeros(N_ARM)  # of K_I e over the hold, Nm
+        self._holds_at_end = self._i_limit > 0.0 and bool(self.K_I.any())
         #: the integral accumulates while True; the skill that started the motion clears it
         #: when it ends (whatever comes next may push the hand on purpose: a grasp, a press)
         self.integrating = True
@@ -122,15 +124,9 @@ class JointTrajectoryController:
         self._a[:N_ARM] = ddq_d
         tau_id = pin.rnea(m, d, q, v, self._a)[:N_ARM]
         g = pin.computeGeneralizedGravity(m, d, q)[:N_ARM]
-        e = q_d - state.q
-        self.tracking_error = e
-        tau_user = tau_id - g + self.K * e + self.D.dot(dq_d - state.dq)
-        if self.done and self._i_limit > 0.0 and self.K_I.any():
-            if self.integrating:
-                self._integral = np.clip(
-                    self._integral + self.K_I * e * self.trajectory.dt,
-                    -self._i_limit,
-                    self._i_limit,
-                )
-            tau_user = tau_user + self._integral
+        tau_user, self.tracking_error, self._integral = joint_torque(
+            tau_id, g, q_d, state.q, dq_d, state.dq, self.K, self.D,
+            self.done and self._holds_at_end, self.integrating, self._integral, self.K_I,
+            self.trajectory.dt, self._i_limit,
+        )  # fmt: skip
         return self.limiter(tau_user, g)

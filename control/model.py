@@ -22,6 +22,7 @@ from numpy.typing import NDArray
 
 from configs.assets import panda_description
 from control.description import EE_FRAME, N_ARM, RobotDescription, build_model
+from control.kernels import symmetric_from_upper
 from control.robot_config import ArmConfig, load_robot_config
 
 Vec = NDArray[np.float64]
@@ -166,9 +167,8 @@ class RobotModel:
     def mass_matrix(self, q: Vec, width: float = 0.08) -> Mat:
         """M(q), kg m^2 (symmetric)."""
         self.load(q, width)
-        M = pin.crba(self.model, self.data, self._q)
-        M = np.triu(M) + np.triu(M, 1).T
-        return M[:N_ARM, :N_ARM].copy()
+        # CRBA fills the upper triangle: mirrored (a copy, exact)
+        return symmetric_from_upper(pin.crba(self.model, self.data, self._q), N_ARM)
 
     def coriolis(self, q: Vec, dq: Vec, width: float = 0.08) -> Vec:
         """C(q, dq) dq, Nm."""
@@ -187,19 +187,19 @@ class RobotModel:
     def dynamics(self, q: Vec, dq: Vec, width: float) -> Dynamics:
         """Pose, Jacobian, g and C dq in one lean pass: the 1 kHz fast path.
 
-        The returned arrays are new each call (safe to keep); no mass matrix here, see
-        ``mass_matrix``.
+        One Pinocchio pass (``computeAllTerms``: kinematics, Jacobians, the mass matrix, the
+        nonlinear terms and gravity). The returned arrays are new each call (safe to keep);
+        the mass matrix stays in this thread's ``data.M`` (upper triangle) until the next
+        computation, for the momentum observer (``MomentumObserver.update(loaded=True)``).
         """
         m, fid = self.model, self.ee_frame
         q_full, v = self.load(q, width, dq)
         d = self._scratch.data
-        pin.forwardKinematics(m, d, q_full, v)
-        pin.computeJointJacobians(m, d, q_full)
+        pin.computeAllTerms(m, d, q_full, v)
         oMf = pin.updateFramePlacement(m, d, fid)
         J = pin.getFrameJacobian(m, d, fid, pin.LOCAL_WORLD_ALIGNED)[:, :N_ARM]
-        nle = pin.nonLinearEffects(m, d, q_full, v)[:N_ARM]
-        g = pin.computeGeneralizedGravity(m, d, q_full)[:N_ARM]
-        return Dynamics(p=oMf.translation, R=oMf.rotation, J=J, g=g, eta=nle - g)
+        g = d.g[:N_ARM].copy()
+        return Dynamics(p=oMf.translation, R=oMf.rotation, J=J, g=g, eta=d.nle[:N_ARM] - g)
 
     def within_limits(self, q: Vec, margin: float = 0.0) -> bool:
         """Whether ``q`` lies inside the joint limits shrunk by ``margin`` rad."""

@@ -17,6 +17,7 @@ import pinocchio as pin
 from numpy.typing import NDArray
 
 from control.interfaces import RobotState
+from control.kernels import observer_step, upper_symmetric_product
 from control.model import N_ARM, RobotModel
 from control.saturation import solve_vector
 
@@ -64,24 +65,27 @@ class MomentumObserver:
             state: the robot state of this cycle.
             g: gravity torques at ``state.q`` (already computed by the caller).
             loaded: the model already holds this state (``RobotModel.dynamics`` was just
-                called with it), so it need not be written again.
+                called with it, and left its mass matrix), so it need not be written again.
         """
         m, d = self._m.model, self._m.data
-        if loaded:
+        if loaded:  # p = M dq, M from the dynamics' pass (its upper triangle in data.M)
             q, v = self._m._q, self._m._v
-        else:
+            p = upper_symmetric_product(d.M, state.dq)
+        else:  # p = M dq (RNEA with zero velocity and dq as acceleration, minus gravity)
             q, v = self._m.load(state.q, state.gripper_width, state.dq)
-        # p = M dq (RNEA with zero velocity and dq as acceleration, minus gravity)
-        p = pin.rnea(m, d, q, self._zero_v, v)[:N_ARM] - g
-        C = pin.computeCoriolisMatrix(m, d, q, v)[:N_ARM, :N_ARM]
+            p = pin.rnea(m, d, q, self._zero_v, v)[:N_ARM] - g
+        C = pin.computeCoriolisMatrix(m, d, q, v)
         if not self._started:
             self._p0 = p.copy()
             self._integral[:] = 0.0
             self.tau_ext[:] = 0.0
             self._started = True
-        self._integral += (state.tau_measured + state.dq.dot(C) - g + self.tau_ext) * self.dt
-        self.tau_ext = self.gain * (p - self._p0 - self._integral)
-        return self.tau_ext - self.bias
+        # integral of tau + C^T dq - g + r, and r = K_O (p - p0 - integral), compiled
+        self.tau_ext, unbiased = observer_step(
+            state.tau_measured, state.dq, C, g, p, self._p0, self._integral, self.tau_ext,
+            self.bias, self.gain, self.dt,
+        )  # fmt: skip
+        return unbiased
 
     @staticmethod
     def wrench(J: NDArray[np.float64], tau_ext: Vec, damping: float = 1e-6) -> Vec:

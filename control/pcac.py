@@ -50,14 +50,32 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
-import pinocchio as pin
 from numpy.typing import NDArray
 
 from control.interfaces import RobotState
+from control.kernels import (
+    AX_D,
+    AX_FADE_BAND,
+    AX_FADE_FROM,
+    AX_FORCE,
+    AX_INT_HI,
+    AX_INT_LO,
+    AX_K,
+    AX_KD_F,
+    AX_KI,
+    AX_KI_DT,
+    AX_KI_F,
+    AX_KP,
+    AX_ROWS,
+    AX_SPEED_LIMIT,
+    AX_STIFF,
+    pcac_torque,
+    wiggle_reference,
+)
 from control.model import RobotModel
 from control.observer import MomentumObserver
 from control.pcac_config import PcacParams
-from control.saturation import TorqueLimiter, check_state, solve
+from control.saturation import TorqueLimiter, check_state
 from control.transforms import rpy_to_R
 
 Vec = NDArray[np.float64]
@@ -68,6 +86,9 @@ Path = Callable[[float], Vec]
 
 #: the share of a force axis's ``speed_limit`` where its push starts to fade
 SPEED_FADE_FROM = 0.8
+#: the damping of the Jacobian's pseudo-inverse, (J J^T + _EPS I)^-1 J
+_EPS = 1e-6
+_ZERO3 = np.zeros(3)
 
 
 @dataclass(frozen=True)
@@ -200,7 +221,7 @@ class Pcac:
         self._K = np.asarray(p.stiffness)
         self._KI = np.asarray(p.stiffness_i)
         self._force_axes = np.asarray(p.force_axes)
-        self._f_des = np.asarray(p.force) * self._force_axes
+        self._f_des = np.asarray(p.force, dtype=float) * self._force_axes
         self._kp, self._ki, self._kd = (np.asarray(v) for v in (p.force_kp, p.force_ki, p.force_kd))
         i_bound = np.asarray(p.force_integral_limit) / np.maximum(self._ki, 1e-12)
         self._f_int_lo, self._f_int_hi = -i_bound, i_bound
@@ -215,7 +236,6 @@ class Pcac:
         self._KI_dt_mask = (self._KI > 0.0) * dt
         self._wiggling = p.wiggle.enabled
         self._kn, self._dn = p.nullspace_stiffness, p.nullspace_damping
-        self._eps6 = 1e-6 * np.eye(6)
         self._wiggle_w = 2.0 * math.pi * p.wiggle.frequency_hz
         self._wiggle_a = math.radians(p.wiggle.amplitude_deg)
         self._wiggle_phase = math.radians(p.wiggle.phase_deg)
@@ -260,23 +280,16 @@ class Pcac:
         self._e_int = np.zeros(6)
         self._f_int = np.zeros(6)
         self._task_R_init = self.base_R_task.T @ self.R_init
+        self._Lambda_rot = np.ascontiguousarray(self._Lambda_task[:, 3:])
+        axes = np.zeros((AX_ROWS, 6))
+        axes[AX_K], axes[AX_D], axes[AX_KI] = self._K, self._D, self._KI
+        axes[AX_KP], axes[AX_KI_F], axes[AX_KD_F] = self._kp, self._ki, self._kd
+        axes[AX_INT_LO], axes[AX_INT_HI] = self._f_int_lo, self._f_int_hi
+        axes[AX_FORCE], axes[AX_STIFF] = self._force_axes, self._stiff_axes
+        axes[AX_SPEED_LIMIT], axes[AX_FADE_FROM] = self._speed_limit, self._fade_from
+        axes[AX_FADE_BAND], axes[AX_KI_DT] = self._fade_band, self._KI_dt_mask
+        self._axes = axes
         self.started = True
-
-    def _wiggle(self, t: float) -> tuple[Mat, Vec, Vec]:
-        """R_des = R_init Rx(a) Ry(b), a = A sin(wt), b = A sin(wt - phase); and the
-        reference's angular velocity and acceleration in the task frame (feed-forward)."""
-        A, w = self._wiggle_a, self._wiggle_w
-        wt = w * t
-        sa_, ca_ = math.sin(wt), math.cos(wt)
-        sb_, cb_ = math.sin(wt - self._wiggle_phase), math.cos(wt - self._wiggle_phase)
-        a, b = A * sa_, A * sb_
-        ca, sa, cb, sb = math.cos(a), math.sin(a), math.cos(b), math.sin(b)
-        Rxy = np.array([[cb, 0.0, sb], [sa * sb, ca, -sa * cb], [-ca * sb, sa, ca * cb]])
-        da, db = A * w * ca_, A * w * cb_
-        dda, ddb = -w * w * a, -w * w * b
-        local = np.array([[da, db * ca, db * sa], [dda, ddb * ca, ddb * sa]])
-        twist = local.dot(self._task_R_init.T)  # rows: omega, alpha in the task frame
-        return self.R_init.dot(Rxy), twist[0], twist[1]
 
     # -- the set-point path and the force, while running ----------------------------------
     @property
@@ -330,18 +343,6 @@ class Pcac:
         """The desired task-frame wrench on the force-controlled axes now (N, Nm)."""
         return self._f_des.copy()
 
-    def _limit_speed(
-        self, f_task: Vec, v: Vec, speed: Vec, fast: NDArray[np.bool_], f_int: Vec
-    ) -> Vec:
-        """The force loop's output with its push along the motion faded on the ``fast`` force
-        axes (1 at the fade's start, 0 at the speed limit), and the integral of those it
-        pushes along held at ``f_int`` (last cycle's): it does not wind up against the fade."""
-        fade = np.clip((self._speed_limit - speed) / self._fade_band, 0.0, 1.0)
-        along = fast & (f_task * v > 0.0)
-        self.speed_limited_cycles += bool(along.any())
-        self._f_int = np.where(along, f_int, self._f_int)
-        return np.where(along, f_task * fade, f_task)
-
     # -- the 1 kHz cycle -------------------------------------------------------------------
     def compute(self, state: RobotState) -> Vec:
         check_state(state)
@@ -352,42 +353,22 @@ class Pcac:
             self.t0 = state.t
         t = state.t - self.t0
         self.t = t
-        Rt = self.base_R_task
-        J = dyn.J
 
         # External wrench from the observer; the hand applies the opposite to the world.
         tau_ext = self.observer.update(state, dyn.g, loaded=True)
-        X = solve(J.dot(J.T) + self._eps6, J)  # (J^T)^+, 6x7
-        # rows of a 6-vector reshaped (2, 3) times R: each 3-vector rotated by R^T
-        f_applied = -(X.dot(tau_ext).reshape(2, 3).dot(Rt)).ravel()
-        self.applied_wrench = f_applied
         force_on = t >= self.params.bias_window_s
+        if not force_on and t + self.dt >= self.params.bias_window_s:
+            self.observer.remove_bias()
 
-        v_task = J.dot(dq).reshape(2, 3).dot(Rt).ravel()
-
-        # Lines 1-4: PID force control on the force axes.
-        if force_on and self._any_force:
-            f_err = (self._f_des - f_applied) * self._force_axes
-            f_int = self._f_int
-            self._f_int = np.minimum(
-                np.maximum(f_int + f_err * self.dt, self._f_int_lo), self._f_int_hi
-            )
-            f_task = self._kp * f_err + self._ki * self._f_int + self._kd * self._deriv(f_err)
-            speed = np.abs(v_task)
-            fast = speed > self._fade_from
-            if fast.any():
-                f_task = self._limit_speed(f_task, v_task, speed, fast, f_int)
-        else:
-            if not force_on and t + self.dt >= self.params.bias_window_s:
-                self.observer.remove_bias()
-            f_task = np.zeros(6)
-
-        # Lines 5-11: pose error (with the wiggle and the set-point path) in the task frame.
+        # Lines 5-11's references: the wiggle and the set-point path.
         if self._wiggling:
-            R_des, w_ref, dw_ref = self._wiggle(t)
+            R_des, w_ref, dw_ref = wiggle_reference(
+                t, self._wiggle_a, self._wiggle_w, self._wiggle_phase, self.R_init,
+                self._task_R_init,
+            )  # fmt: skip
         else:
-            R_des = self.R_init
-        v_ref = None
+            R_des, w_ref, dw_ref = self.R_init, _ZERO3, _ZERO3
+        v_ref = _ZERO3
         if self._offset is None:
             x_des = self.x_init
         else:
@@ -399,26 +380,19 @@ class Pcac:
                 else:
                     v_ref = (offset - self._offset) / self.dt
                 self._offset = offset
-            x_des = self.x_init + Rt.dot(self._offset)
-        e = np.concatenate((x_des - dyn.p, dyn.R.dot(pin.log3(dyn.R.T.dot(R_des)))))
-        e = e.reshape(2, 3).dot(Rt).ravel()
-        self.pose_error = e
+            x_des = self.x_init + self.base_R_task.dot(self._offset)
 
-        # Line 12: impedance (P, I, D) on the stiffness axes, damping on all.
-        if self._any_integral:
-            self._e_int += e * self._KI_dt_mask
-            f_task += self._KI * self._e_int
-        f_task += self._K * e - self._D * v_task
-        if self._wiggling:
-            ff = self._Lambda_task[:, 3:].dot(dw_ref)
-            ff[3:] += self._D[3:] * w_ref
-            f_task += ff * self._stiff_axes
-        if v_ref is not None:
-            f_task[:3] += self._D[:3] * v_ref
-        self.commanded_wrench = f_task
-
-        # Line 13, with the nullspace posture term.
-        F = f_task.reshape(2, 3).dot(Rt.T).ravel()
-        tau_null = self._kn * (self._posture - q) - self._dn * dq
-        tau_user = dyn.eta + (F - X.dot(tau_null)).dot(J) + tau_null  # J^T (F - X tau_null)
+        # Lines 1-13 in one compiled call (control.kernels.pcac_torque)
+        deriv = self._deriv
+        tau_user, self.applied_wrench, self.pose_error, self.commanded_wrench, limited = (
+            pcac_torque(
+                dyn.J, dyn.p, dyn.R, dyn.eta, q, dq, tau_ext, self.base_R_task, x_des, R_des,
+                self._axes, force_on, self._f_des, self._f_int, deriv.y, deriv.dy, deriv.w,
+                deriv.zeta, self.dt, deriv._started, _EPS, self._e_int, self._Lambda_rot,
+                w_ref, dw_ref, v_ref is not _ZERO3, v_ref, self._kn, self._dn, self._posture,
+            )
+        )  # fmt: skip
+        if force_on and self._any_force:
+            deriv._started = True
+        self.speed_limited_cycles += limited
         return self.limiter(tau_user, dyn.g)

@@ -13,6 +13,7 @@ from numpy.typing import NDArray
 
 from configs.errors import RgcError
 from control.interfaces import RobotState
+from control.kernels import limit_torque
 
 Vec = NDArray[np.float64]
 
@@ -89,23 +90,13 @@ class TorqueLimiter:
         #: the last total torque returned (None: none yet), to tell whether the robot still
         #: runs it
         self.last: Vec | None = None
-        # the bounds as arrays: a ufunc with an array operand skips the scalar's conversion
-        self._step_hi = np.full(self.tau_max.shape, self.step_max)
-        self._step_lo = -self._step_hi
-        self._tau_lo = -self.tau_max
 
     def __call__(self, tau_user: Vec, g: Vec) -> Vec:
         """Total torque g + tau_user after rate and magnitude limits; raises on non-finite."""
-        if not math.isfinite(sum(tau_user.tolist())):
+        tau, self.previous, finite = limit_torque(
+            tau_user, g, self.previous, self.tau_max, self.step_max, self.keep_direction
+        )
+        if not finite:
             raise ControlError(f"controller produced non-finite torques: {tau_user}")
-        if self.keep_direction:
-            delta = tau_user - self.previous
-            largest = max(map(abs, delta.tolist()))
-            if largest > self.step_max:
-                delta = delta * (self.step_max / largest)
-        else:
-            delta = np.minimum(np.maximum(tau_user - self.previous, self._step_lo), self._step_hi)
-        tau = np.minimum(np.maximum(g + self.previous + delta, self._tau_lo), self.tau_max)
-        self.previous = tau - g
         self.last = tau
         return tau

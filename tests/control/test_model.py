@@ -41,7 +41,7 @@ def test_two_threads_computing_at_once_each_get_their_own_results() -> None:
     # once; a shared Pinocchio Data gave one thread the other's pose or gravity.
     model = RobotModel()
     qa, qb = model.home_q.copy(), model.home_q + 0.3
-    expected = [(model.fk(q), model.gravity(q)) for q in (qa, qb)]
+    expected = [(model.fk(q), model.dynamics(q, np.zeros(7), 0.08).g) for q in (qa, qb)]
     wrong = [0, 0]
 
     def work(i: int, q: np.ndarray) -> None:
