@@ -72,6 +72,33 @@ def test_refused_solutions_make_ik_look_further(model) -> None:
         solve_ik(model, goal, q_now, params, accept=lambda q: False)
 
 
+def test_accept_is_asked_nearest_first_and_the_nearest_it_takes_wins(model) -> None:
+    # the same answer as offering every solution: the nearest that accept takes
+    params = load_motion_config().ik
+    rng = np.random.default_rng(11)
+    checked = 0
+    for _ in range(10):
+        q_now = np.clip(model.home_q + rng.normal(0.0, 0.4, 7), model.q_lower, model.q_upper)
+        goal = model.fk(np.clip(q_now + rng.normal(0.0, 0.5, 7), model.q_lower, model.q_upper))
+        asked: list[np.ndarray] = []
+
+        def accept(q: np.ndarray, asked: list[np.ndarray] = asked) -> bool:
+            asked.append(q)
+            return len(asked) > 1  # the nearest is refused
+
+        try:
+            sol = solve_ik(model, goal, q_now, params, rng=np.random.default_rng(0), accept=accept)
+        except IkError:
+            continue
+        if sol.iterations == 0:
+            continue  # the closed form answered: its own order
+        d = [float(np.linalg.norm(q - q_now)) for q in asked]
+        assert d == sorted(d) and len(asked) == 2
+        np.testing.assert_array_equal(sol.q, asked[1])
+        checked += 1
+    assert checked >= 5
+
+
 def test_a_seed_stuck_short_of_the_goal_is_given_up_and_would_not_have_moved(model) -> None:
     # From this seed the iteration stops 0.12 m short (a local minimum) and moves no joint by
     # 1e-12 rad for 20 iterations: it is given up there; run on, it would not have moved.
