@@ -30,6 +30,7 @@ from sim.gripper import GripperMemory, SimGripper
 from sim.judge import Judge, JudgeMemory
 from sim.panda import PandaNames, perturb_dynamics
 from sim.physics import TIMESTEP
+from sim.robot_cycle import command, sense
 from sim.robot_errors import RobotErrors
 from sim.scene import (
     SceneExtras,
@@ -130,19 +131,19 @@ class SimRobot:
     def __init__(self, world: World) -> None:
         self._w = world
         m, names = world.model, PandaNames()
-        self._qadr = np.array([m.joint(j).qposadr[0] for j in names.arm_joints])
-        self._vadr = np.array([m.joint(j).dofadr[0] for j in names.arm_joints])
+        self._qadr = np.array([m.joint(j).qposadr[0] for j in names.arm_joints], dtype=np.int64)
+        self._vadr = np.array([m.joint(j).dofadr[0] for j in names.arm_joints], dtype=np.int64)
         self._act = np.array([m.actuator(a).id for a in names.arm_actuators])
         self._finger_act = m.actuator(names.finger_actuator).id
         # Views of the physics arrays (an MjData keeps its buffers for its life; the World's
-        # data is never replaced), indexed by slices where the addresses are contiguous: a
-        # MuJoCo array's attribute and fancy indexing cost a microsecond each, every cycle.
+        # data is never replaced): a MuJoCo array's attribute costs a microsecond, every cycle.
+        # The state is read from them by sim.robot_cycle.sense; the command goes in by a slice
+        # where the actuators are contiguous (fancy indexing costs a microsecond more).
         d = world.data
         self._qpos, self._qvel, self._qfrc, self._ctrl = d.qpos, d.qvel, d.qfrc_actuator, d.ctrl
-        self._qi, self._vi, self._ai = (_index(a) for a in (self._qadr, self._vadr, self._act))
+        self._ai = _index(self._act)
         self._finger_q = tuple(int(a) for a in world._finger_qadr)
-        self._limit = np.asarray(world.config.robot.arm.torque_limit)
-        self._neg_limit = -self._limit
+        self._limit = np.asarray(world.config.robot.arm.torque_limit, dtype=float)
         self._brake_torque = world.config.robot.arm.brake_torque
         self.controller: Controller | None = None
         self.tau_commanded = np.zeros(7)
@@ -154,6 +155,8 @@ class SimRobot:
         self._q_offset = np.array(e.joint_offset_rad) if any(e.joint_offset_rad) else None
         self._tau_offset = np.array(e.tau_offset_nm) if any(e.tau_offset_nm) else None
         self._tau_rms = np.array(e.tau_noise_nm) if any(e.tau_noise_nm) else None
+        self._q_offset_or_zero = np.zeros(7) if self._q_offset is None else self._q_offset
+        self._tau_offset_or_zero = np.zeros(7) if self._tau_offset is None else self._tau_offset
         self._noise_rng = np.random.default_rng(
             np.random.SeedSequence(world.seed, spawn_key=(_TAU_NOISE_STREAM,))
         )
@@ -168,20 +171,17 @@ class SimRobot:
 
     # -- the Robot protocol ------------------------------------------------------------------
     def state(self) -> RobotState:
-        qpos = self._qpos
-        q = qpos[self._qi].copy()  # new arrays, safe to add to
-        tau = self._qfrc[self._vi].copy()
-        if self._q_offset is not None:
-            q += self._q_offset
-        if self._tau_offset is not None:
-            tau += self._tau_offset
-        if self._tau_rms is not None:
-            tau += self._tau_noise
+        q, dq, tau = sense(
+            self._qpos, self._qvel, self._qfrc, self._qadr, self._vadr,
+            self._q_offset_or_zero, self._tau_offset_or_zero,
+            self._zero if self._tau_rms is None else self._tau_noise,
+        )  # fmt: skip
         a, b = self._finger_q
+        qpos = self._qpos
         return RobotState(
             t=float(self._w.data.time),
             q=q,
-            dq=self._qvel[self._vi].copy(),
+            dq=dq,
             tau_measured=tau,
             tau_commanded=self.tau_commanded.copy(),
             gripper_width=float(qpos[a] + qpos[b]),  # as World._finger_width
@@ -219,18 +219,21 @@ class SimRobot:
                 seen, self._previous = (seen if self._previous is None else self._previous), seen
         if self.controller is not None:
             tau = np.asarray(self.controller.compute(seen), dtype=float)
-            # a sum is non-finite if an element is (or if finite ones overflow: then look)
-            if tau.shape != (7,) or (
-                not math.isfinite(sum(tau.tolist())) and not np.all(np.isfinite(tau))
-            ):
-                self.set_controller(None)
-                raise RobotFault(f"controller commanded invalid torques {tau!r}; brakes engaged")
-            tau = np.minimum(np.maximum(tau, self._neg_limit), self._limit)  # np.clip's result
         else:
             tau = self._zero
+        lagged, finite = self._lag_decay is not None, False
+        if tau.shape == (7,):
+            tau, applied, finite = command(
+                tau, self._limit, self._tau_applied, self._lag_decay or 0.0, lagged
+            )
+        if tau.shape != (7,) or not finite:
+            self.set_controller(None)
+            raise RobotFault(f"controller commanded invalid torques {tau!r}; brakes engaged")
         self.tau_commanded = tau
+        if lagged:
+            self._tau_applied = applied
         ctrl = self._ctrl
-        ctrl[self._ai] = self._lag(tau)
+        ctrl[self._ai] = applied
         ctrl[self._finger_act] = w.gripper.update(TIMESTEP)
         t = d.time
         mujoco.mj_step(w.model, d)
@@ -241,16 +244,6 @@ class SimRobot:
         self._draw_noise()
         if w.sensors is not None and self._cycles % JUDGE_EVERY == 0:
             w.judge.update(float(d.time), w.sensors.read(d))
-
-    def _lag(self, tau: NDArray[np.float64]) -> NDArray[np.float64]:
-        """The torque the joints get this cycle: ``tau`` through the first-order actuator lag.
-
-        Exact for a command held over the step: applied <- tau + (applied - tau) e^(-dt/T).
-        """
-        if self._lag_decay is None:
-            return tau
-        self._tau_applied = tau + (self._tau_applied - tau) * self._lag_decay
-        return self._tau_applied
 
     def _draw_noise(self) -> None:
         if self._tau_rms is not None:
