@@ -47,6 +47,8 @@ _STATE_SPEC = mujoco.mjtState.mjSTATE_INTEGRATION
 JUDGE_EVERY = 5
 #: spawn key of the measured torques' noise stream; ``World.rng`` (the camera's noise) is apart
 _TAU_NOISE_STREAM = 0x7A0
+#: cycles of torque noise drawn at once (SimRobot._draw_noise)
+NOISE_BLOCK = 1000
 
 
 class RobotFault(RgcError):
@@ -95,6 +97,8 @@ class RobotMemory:
         tau_applied: the actuator lag's output, the torques the joints get, Nm.
         tau_noise: this cycle's noise on the measured torques, Nm.
         noise_rng: the state of the torque noise's generator.
+        noise_block: the noise drawn ahead (cycles x 7, Nm), and ``noise_next``, the row of
+            the next cycle's.
         previous: the last cycle's state (what a controller with latency sees), or None.
         cycles: 1 ms cycles run since the World was built.
     """
@@ -103,6 +107,8 @@ class RobotMemory:
     tau_applied: NDArray[np.float64]
     tau_noise: NDArray[np.float64]
     noise_rng: dict[str, Any]
+    noise_block: NDArray[np.float64]
+    noise_next: int
     previous: RobotState | None
     cycles: int
 
@@ -161,6 +167,8 @@ class SimRobot:
             np.random.SeedSequence(world.seed, spawn_key=(_TAU_NOISE_STREAM,))
         )
         self._tau_noise = np.zeros(7)
+        self._noise_block = np.zeros((0, 7))
+        self._noise_next = 0
         self._lag_decay = math.exp(-TIMESTEP / e.actuator_lag_s) if e.actuator_lag_s else None
         self._tau_applied = np.zeros(7)
         self._coulomb = np.array(e.coulomb_friction)
@@ -246,8 +254,16 @@ class SimRobot:
             w.judge.update(float(d.time), w.sensors.read(d))
 
     def _draw_noise(self) -> None:
+        """This cycle's torque noise: the next row of a block drawn ``NOISE_BLOCK`` cycles at a
+        time (a Generator fills a block element by element: the same numbers, and the same
+        generator state after it, as a draw of 7 each cycle; at a seventh of the cost)."""
         if self._tau_rms is not None:
-            self._tau_noise = self._noise_rng.standard_normal(7) * self._tau_rms
+            i = self._noise_next
+            if i == len(self._noise_block):
+                block = self._noise_rng.standard_normal((NOISE_BLOCK, 7))
+                self._noise_block, i = block * self._tau_rms, 0
+            self._tau_noise = self._noise_block[i]
+            self._noise_next = i + 1
 
     def _clock_restarts(self, t_old: float) -> None:
         """The World's clock goes back from ``t_old`` to 0 (after settling): so does the
@@ -263,6 +279,8 @@ class SimRobot:
             tau_applied=self._tau_applied.copy(),
             tau_noise=self._tau_noise.copy(),
             noise_rng=self._noise_rng.bit_generator.state,
+            noise_block=self._noise_block.copy(),
+            noise_next=self._noise_next,
             previous=_copy_state(self._previous),
             cycles=self._cycles,
         )
@@ -273,6 +291,8 @@ class SimRobot:
         self._tau_applied = mem.tau_applied.copy()
         self._tau_noise = mem.tau_noise.copy()
         self._noise_rng.bit_generator.state = mem.noise_rng
+        self._noise_block = mem.noise_block.copy()
+        self._noise_next = mem.noise_next
         self._previous = _copy_state(mem.previous)
         self._cycles = mem.cycles
 

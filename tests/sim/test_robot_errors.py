@@ -13,8 +13,9 @@ from control.gravity import GravityCompensation
 from control.interfaces import RobotState
 from control.model import RobotModel
 from sim.panda import PAYLOAD_BODIES
+from sim.physics import TIMESTEP
 from sim.robot_errors import RobotErrors
-from sim.world import World
+from sim.world import NOISE_BLOCK, World
 
 DT = 0.001
 # Franka's joint impedance example gains: stiff enough to hold, stable at 1 kHz.
@@ -313,7 +314,7 @@ def test_snapshot_restore_replays_exactly_with_every_error_on(model: RobotModel)
     def run() -> tuple[list[np.ndarray], np.ndarray]:
         probe = Probe(w, Hold(model, q0))
         w.robot.set_controller(probe)
-        w.robot.step(0.3)
+        w.robot.step(NOISE_BLOCK * TIMESTEP + 0.2)  # past a block of the torque noise's
         return [np.concatenate([s.q, s.tau_measured, [s.t]]) for s in probe.states], w.data.qpos
 
     first, qpos = run()
