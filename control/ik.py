@@ -84,14 +84,14 @@ def _solve_from(
     e_pos = e_rot = math.inf
     still = 0  # iterations in a row that moved no joint by _STUCK_STEP
     for it in range(1, p.max_iterations + 1):
-        pin.framesForwardKinematics(m, d, q)
-        iMd = d.oMf[fid].actInv(goal)
+        pin.computeJointJacobians(m, d, q)  # the kinematics and every joint's Jacobian
+        iMd = pin.updateFramePlacement(m, d, fid).actInv(goal)
         err = pin.log6(iMd).vector
         x, y, z, rx, ry, rz = err.tolist()
         e_pos, e_rot = math.hypot(x, y, z), math.hypot(rx, ry, rz)
         if e_pos < p.position_tolerance and e_rot < p.rotation_tolerance:
             return IkSolution(q[:N_ARM].copy(), e_pos, e_rot, it)
-        J = pin.computeFrameJacobian(m, d, q, fid, pin.LOCAL)[:, :N_ARM]
+        J = pin.getFrameJacobian(m, d, fid, pin.LOCAL)[:, :N_ARM]
         # Levenberg-Marquardt-like damping grows with the error (robust far from the goal);
         # at most 0.5 rad a step (control.kernels.ik_step)
         q_next, moved = ik_step(err, pin.Jlog6(iMd.inverse()), J, lam, q[:N_ARM], lo, hi)
