@@ -24,6 +24,12 @@ reference:
   scale: 0.5                    # resize before SIFT: 320 px wide; the print is ~280 px in the live view
 
 sift:
+  # The live image resized by this before SIFT (1: as captured). Measured on seeds 7000-7011
+  # and 7100-7123 (benchmarks/detector.py, real): the refined pose error the same at 1.0, 0.75,
+  # 0.7 and 0.6 (0.69, 0.68 mm; 0.12 deg: the mount's calibration error dominates), SIFT's time
+  # 84 -> 40 ms at 0.7; the inliers' coverage of the print, min over the 36 views, 0.82 at 1.0,
+  # 0.74 at 0.7, 0.68 at 0.6 (60 % needed: at 0.5 seed 7004 fell to 60 % and failed)
+  live_scale: 0.7
   features: 0                   # 0 = keep all
   octave_layers: 3
   contrast_threshold: 0.04

@@ -308,6 +308,10 @@ class BoardDetector:
     def _match(self, rgb: NDArray[np.uint8]) -> tuple[Arr, Arr, int]:
         """Ratio-test matches: live pixels and the matched reference points on the print."""
         gray = cv2.cvtColor(rgb, cv2.COLOR_RGB2GRAY)
+        h, w = gray.shape
+        scale = self.config.sift.live_scale
+        if scale < 1.0:
+            gray = cv2.resize(gray, None, fx=scale, fy=scale, interpolation=cv2.INTER_AREA)
         kps, desc = self._sift.detectAndCompute(gray, None)
         need = self.config.match.min_matches
         if desc is None or len(kps) < 2:
@@ -325,6 +329,9 @@ class BoardDetector:
                 f"(at least {need} needed)",
             )
         live = np.array([kps[g.queryIdx].pt for g in good], dtype=float)
+        if scale < 1.0:  # pixel centres at integers: a resized pixel i spans (i + 0.5) / s
+            ratio = np.array([gray.shape[1] / w, gray.shape[0] / h])
+            live = (live + 0.5) / ratio - 0.5
         ref = self._ref_xy[[g.trainIdx for g in good]]
         return live, ref, len(good)
 

@@ -32,8 +32,11 @@ class ReferenceConfig:
 
 @dataclass(frozen=True)
 class SiftConfig:
-    """cv2.SIFT_create parameters (0 features = no limit)."""
+    """cv2.SIFT_create parameters (0 features = no limit), and ``live_scale``: the live image
+    is resized by this factor before SIFT (its keypoints are mapped back to the full image's
+    pixels; SIFT's cost goes with the pixels it sees)."""
 
+    live_scale: float = field(default=1.0, metadata=bounds(lo=0.1, hi=1.0))
     features: int = field(default=0, metadata=bounds(lo=0))
     octave_layers: int = field(default=3, metadata=bounds(lo=1))
     contrast_threshold: float = field(default=0.04, metadata=POS)

@@ -45,6 +45,28 @@ def test_both_methods_recover_the_pose_at_any_yaw(
     assert det.live_px.shape == det.board_xy.shape == (det.n_inliers, 2)
 
 
+def test_a_resized_live_image_finds_the_same_pose_in_the_full_images_pixels(
+    detector_config, synthetic_frame, looking_down
+) -> None:
+    truth = looking_down(0.02, 0.01, 0.68, 0.4, tilt=np.radians(5.0))
+    frame = synthetic_frame(truth, seed=3)
+    poses = {}
+    for scale in (1.0, 0.7):
+        cfg = dataclasses.replace(
+            detector_config, sift=dataclasses.replace(detector_config.sift, live_scale=scale)
+        )
+        det = BoardDetector(cfg).detect(frame, EE_T_CAM, "refined")
+        poses[scale] = det.cam_T_board
+        assert _errors(det, truth)[0] < 1.5
+        # the inliers' pixels are the full image's: the homography maps the print onto them
+        px = det.board_xy @ det.homography[:2, :2].T + det.homography[:2, 2]
+        px /= (det.board_xy @ det.homography[2, :2] + det.homography[2, 2])[:, None]
+        assert np.median(np.linalg.norm(px - det.live_px, axis=1)) < 1.0
+    # 0.01 mm apart; a mapping half a pixel off (no pixel-centre shift) puts them 0.3 mm apart
+    t, r = pose_error(poses[1.0], poses[0.7])
+    assert t < 1e-4 and np.degrees(r) < 0.05
+
+
 def test_refined_ignores_a_part_standing_on_the_print(
     detector: BoardDetector, synthetic_frame, looking_down
 ) -> None:
