@@ -22,6 +22,7 @@ object with ``--json``.
 from __future__ import annotations
 
 import functools
+import math
 import statistics
 import time
 from collections import defaultdict
@@ -69,6 +70,23 @@ def _timed(name: str, fn: Callable[..., Any], keep: bool = False) -> Callable[..
     return wrapper
 
 
+def _timed_outermost(name: str, fn: Callable[..., Any]) -> Callable[..., Any]:
+    """``_timed`` for the outermost of nested calls only (a tree's tick runs its children's
+    ``tick_once`` inside: a timer around each would count its own overhead many times)."""
+    timed = _timed(name, fn)
+    depth = [0]
+
+    @functools.wraps(fn)
+    def wrapper(*args: Any, **kwargs: Any) -> Any:
+        depth[0] += 1
+        try:
+            return (timed if depth[0] == 1 else fn)(*args, **kwargs)
+        finally:
+            depth[0] -= 1
+
+    return wrapper
+
+
 class _TimedController:
     """Times ``compute`` of the controller it wraps, by the controller's class name."""
 
@@ -101,18 +119,23 @@ def _instrument() -> None:
     detector.detect = _timed("detection", detector.detect, keep=True)
     sim.camera.SimCamera.capture = _timed("rendering", sim.camera.SimCamera.capture)
     behaviour = py_trees.behaviour.Behaviour
-    behaviour.tick_once = _timed("tree tick (own)", behaviour.tick_once)
+    behaviour.tick_once = _timed_outermost("tree tick (own)", behaviour.tick_once)
 
 
-def _bare_step_us(seed: int, steps: int = 2000) -> float:
+def _bare_step_us(seed: int, steps: int = 2000, repeats: int = 5) -> float:
+    """A bare full-scene step, us: the best of ``repeats`` runs of ``steps`` (the least
+    disturbed by whatever else the machine runs)."""
     world = sim.world.World(seed=seed)
     world.reset()
     m, d = world.model, world.data
     step = mujoco.mj_step
-    start = time.perf_counter()
-    for _ in range(steps):
-        step(m, d)
-    return (time.perf_counter() - start) / steps * 1e6
+    best = math.inf
+    for _ in range(repeats):
+        start = time.perf_counter()
+        for _ in range(steps):
+            step(m, d)
+        best = min(best, (time.perf_counter() - start) / steps * 1e6)
+    return best
 
 
 def measure(seed: int, tree: str, faults: str) -> dict[str, Any]:
