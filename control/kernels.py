@@ -14,7 +14,8 @@ matters to a 1 kHz thread beside the tree's IK).
 
 The arithmetic is the NumPy code's, in the same order where it matters (clips, the rate
 limit's branches); sums and products are summed in another order than NumPy's BLAS, so results
-agree to rounding (1e-15 relative), not bit for bit (tests/control/test_kernels.py).
+agree to rounding, not bit for bit: tests/control/test_kernels.py runs each controller beside
+its NumPy arithmetic for hundreds of cycles and finds them equal to 1e-9.
 """
 
 from __future__ import annotations
@@ -26,10 +27,22 @@ import numpy as np
 from numba import types
 
 __all__ = [
+    "along_line",
+    "arc_reference",
     "exp3",
+    "ik_step",
+    "joint_torque",
     "limit_torque",
+    "line_reference",
+    "line_torque",
     "log3",
+    "observer_step",
+    "pcac_torque",
     "pinv_t",
+    "pose_error",
+    "symmetric_from_upper",
+    "upper_symmetric_product",
+    "wiggle_reference",
 ]
 
 _F = types.float64
