@@ -1,6 +1,7 @@
 """The Parameterizable Compliant Assembly Controller: the paper's Algorithm 2, every 1 ms.
 
-Line by line (paper numbering), in a task frame ``base_R_task`` fixed at start:
+Line by line (paper numbering), in a task frame ``base_R_task`` fixed at start (the cycle's
+arithmetic is compiled, in this order: control.kernels.pcac_torque):
 
 1. f_err = f_des - f_ext, with f_ext the wrench the hand applies to the environment, from the
    momentum observer (tared at start: ``bias_window_s`` of pure impedance first);
@@ -232,7 +233,6 @@ class Pcac:
         # where a force axis's fade starts; never on a stiffness axis
         self._fade_from = np.where(self._force_axes, fade_from, np.inf)
         self._any_force = bool(self._force_axes.any())
-        self._any_integral = bool((self._KI > 0.0).any())
         self._KI_dt_mask = (self._KI > 0.0) * dt
         self._wiggling = p.wiggle.enabled
         self._kn, self._dn = p.nullspace_stiffness, p.nullspace_damping

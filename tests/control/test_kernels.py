@@ -206,7 +206,7 @@ def _numpy_pcac(pc: Pcac, state: RobotState) -> np.ndarray:
     e = np.concatenate((x_des - p, R.dot(pin.log3(R.T.dot(R_des)))))
     e = e.reshape(2, 3).dot(Rt).ravel()
     pc.pose_error = e
-    if pc._any_integral:
+    if (pc._KI > 0.0).any():
         pc._e_int += e * pc._KI_dt_mask
         f_task += pc._KI * pc._e_int
     f_task += pc._K * e - pc._D * v_task
