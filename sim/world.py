@@ -256,7 +256,8 @@ class SimRobot:
     def _draw_noise(self) -> None:
         """This cycle's torque noise: the next row of a block drawn ``NOISE_BLOCK`` cycles at a
         time (a Generator fills a block element by element: the same numbers, and the same
-        generator state after it, as a draw of 7 each cycle; at a seventh of the cost)."""
+        generator state after it, as a draw of 7 each cycle; at a quarter of the cost: 0.9 us
+        a cycle against 3.8)."""
         if self._tau_rms is not None:
             i = self._noise_next
             if i == len(self._noise_block):
