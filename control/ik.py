@@ -26,9 +26,9 @@ for it (CPython gives the lock to a waiter only when no switch happened during i
 (benchmarks/franka_loop.py, tests/control/test_gil_share.py). For the same reason the step's
 linear algebra is compiled (control.kernels.ik_step, which keeps the GIL), not NumPy products:
 ``ndarray.dot`` lets go of the GIL around its BLAS call (with it the 1 kHz thread beside a
-solve ran at 125-145 Hz on numpy 2.4.6, with ``@`` at 1160-1170 Hz; a bare loop: 1180). The
-compiled step costs a fifth of the NumPy one's and sums in another order: the same solutions
-to rounding.
+solve ran at 125-145 Hz on numpy 2.4.6, with ``@`` at 1160-1170 Hz; a bare loop: 1180). With
+the compiled step an iteration costs 13-14 us where it cost 35 (seed 424242's run); it sums in
+another order: the same solutions to rounding.
 """
 
 from __future__ import annotations

@@ -189,6 +189,39 @@ def limit_torque(
     return tau, new_previous, True
 
 
+@numba.njit(_V(_M, _M, _V, _V, _V, _V, _V, _F, _F), **_JIT)
+def _with_nullspace(
+    J: np.ndarray,
+    X: np.ndarray,
+    F: np.ndarray,
+    eta: np.ndarray,
+    q: np.ndarray,
+    dq: np.ndarray,
+    posture: np.ndarray,
+    kn: float,
+    dn: float,
+) -> np.ndarray:
+    """The torque of wrench ``F`` (base frame) with a nullspace posture term: eta + J^T (F -
+    X tau_null) + tau_null, tau_null = kn (posture - q) - dn dq, X = (J^T)^+. ``F`` is
+    scratch: it is changed."""
+    n = J.shape[1]
+    tau_null = np.empty(n)
+    for j in range(n):
+        tau_null[j] = kn * (posture[j] - q[j]) - dn * dq[j]
+    for i in range(6):  # F - X tau_null
+        s = 0.0
+        for j in range(n):
+            s += X[i, j] * tau_null[j]
+        F[i] -= s
+    tau = np.empty(n)
+    for j in range(n):
+        s = 0.0
+        for i in range(6):
+            s += F[i] * J[i, j]
+        tau[j] = eta[j] + s + tau_null[j]
+    return tau
+
+
 # -- the Cartesian line controller (control.cartesian) ---------------------------------------
 
 
@@ -306,20 +339,7 @@ def line_torque(
                 new_integral[i] = min(max(x, -i_limit[i]), i_limit[i])
         for i in range(6):
             F[i] = F[i] + new_integral[i]
-    tau_null = np.empty(n)
-    for j in range(n):
-        tau_null[j] = 10.0 * (posture[j] - q[j]) - 2.0 * dq[j]
-    for i in range(6):  # F - X tau_null
-        s = 0.0
-        for j in range(n):
-            s += X[i, j] * tau_null[j]
-        F[i] -= s
-    tau = np.empty(n)
-    for j in range(n):  # eta + J^T (F - X tau_null) + tau_null
-        s = 0.0
-        for i in range(6):
-            s += F[i] * J[i, j]
-        tau[j] = eta[j] + s + tau_null[j]
+    tau = _with_nullspace(J, X, F, eta, q, dq, posture, 10.0, 2.0)
     return tau, e, rate, lost, new_integral
 
 
@@ -513,20 +533,7 @@ def pcac_torque(
     for b in range(0, 6, 3):
         for i in range(3):
             F[b + i] = Rt[i, 0] * f_task[b] + Rt[i, 1] * f_task[b + 1] + Rt[i, 2] * f_task[b + 2]
-    tau_null = np.empty(n)
-    for j in range(n):
-        tau_null[j] = kn * (posture[j] - q[j]) - dn * dq[j]
-    for i in range(6):
-        s = 0.0
-        for j in range(n):
-            s += X[i, j] * tau_null[j]
-        F[i] -= s
-    tau = np.empty(n)
-    for j in range(n):
-        s = 0.0
-        for i in range(6):
-            s += F[i] * J[i, j]
-        tau[j] = eta[j] + s + tau_null[j]
+    tau = _with_nullspace(J, X, F, eta, q, dq, posture, kn, dn)
     return tau, f_applied, e, f_task, limited
 
 
