@@ -215,8 +215,8 @@ class InsertParams(SkillParams):
     search_radius: float | None = param(
         None,
         doc="the spiral's outer radius (left out: 3 sigma of the board_belief port at the "
-        "hand's start, clipped to search_radius_min..search_radius_max; without a belief, "
-        "search_radius_max)",
+        "hand's start combined with grip_sigma, clipped to "
+        "search_radius_min..search_radius_max; without a belief, search_radius_max)",
         unit="m",
         lo=0.0,
         hi=0.02,
@@ -232,6 +232,16 @@ class InsertParams(SkillParams):
         lo=0.0,
         hi=0.02,
         open_lo=True,
+    )
+    grip_sigma: float = param(
+        0.0,
+        doc="the part's own lateral uncertainty in the grip (1 sigma), added to the board "
+        "belief's in quadrature for the spiral's radius: where the fingers do not centre the "
+        "part, it keeps its place in the holder (a part anywhere within +-c of its holder's "
+        "play: c / sqrt(3))",
+        unit="m",
+        lo=0.0,
+        hi=0.01,
     )
     search_pitch: float = param(
         0.0005,
@@ -390,6 +400,9 @@ class Insert(_PcacSkill):
             sigma = float(sigma_of(self.T0[:3, 3].copy()))
             if math.isfinite(sigma) and sigma >= 0.0:
                 self._radius_source = f"3 sigma of the board belief, sigma {sigma * 1e3:.2f} mm"
+                if p.grip_sigma > 0.0:
+                    self._radius_source += f", and of the grip, {p.grip_sigma * 1e3:.2f} mm"
+                    sigma = math.hypot(sigma, p.grip_sigma)
                 return min(max(3.0 * sigma, p.search_radius_min), p.search_radius_max)
         self._radius_source = "search_radius_max: no board belief"
         return p.search_radius_max

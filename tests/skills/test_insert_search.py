@@ -89,6 +89,15 @@ def _searching(cell, node) -> str:
         (0.0001, {"search_radius_min": 0.0015}, "1.5", "3 sigma of the board belief"),
         (None, {}, "4.0", "search_radius_max: no board belief"),
         (0.0008, {"search_radius": 0.002}, "2.0", "search_radius"),  # the tree's wins
+        # the grip's sigma adds in quadrature: 3 sqrt(0.3^2 + 0.4^2) = 1.5 mm
+        (
+            0.0003,
+            {"grip_sigma": 0.0004},
+            "1.5",
+            "3 sigma of the board belief, sigma 0.30 mm, and of the grip, 0.40 mm",
+        ),
+        (0.01, {"grip_sigma": 0.0004}, "4.0", "3 sigma of the board belief"),  # still clipped
+        (None, {"grip_sigma": 0.0004}, "4.0", "search_radius_max: no board belief"),
     ],
 )
 def test_the_spiral_radius_is_the_trees_or_3_sigma_of_the_belief(

@@ -94,13 +94,24 @@ trees:
               # In, the key is at 23.1-23.6 mm within 0.5 s and creeps on to about 23.8 mm
               # under the wiggle (seed 9306, real): 23.0 mm is in (the turn goes on pressing
               # it home); at 23.8 mm, 2 of the 4 watched (seeds 9300, 9306) timed out 0.1-0.5
-              # mm short
+              # mm short.
+              # The fingers centre the bow across their faces only: along them (the task's x) the
+              # key keeps its place in the holder, whose play is 0.8 mm a side (the board's
+              # drawing, configs/taskboard.yaml): grip_sigma 0.8 / sqrt(3) = 0.46 mm, so the
+              # spiral reaches 1.7 mm where the board belief alone gave 1.0. Tuning seeds 9302,
+              # 9317 and 9323 lost their key to the 1.0 mm spiral: there the tip came to rest
+              # 1.2-2.5 mm from the keyhole (the simulator's truth, read for the diagnosis
+              # only), 1.0 mm of it the key's place in the grip (9302), the rest the hand's own
+              # drift on the way down under the wiggle (the set point minus the hand, measured
+              # by the controller: up to 1.8 mm). At 1.7 mm the range solved 22 of 24 (20 of
+              # 24 at 1.0); the seeds that need no wide search run as before
               - Insert:
                   name: insert
                   params: {pcac: insert_key, z_lim: 0.023, t_lim: 6.0, search: spiral,
                            search_force: 3.0, approach_force: 6.0, search_pitch: 0.0005,
                            search_speed: 0.003,
-                           drop: 0.006, rest_from: 0.001, timeout_s: 45.0}
+                           drop: 0.006, rest_from: 0.001, grip_sigma: 0.00046,
+                           timeout_s: 45.0}
   # one attempt of the same insertion, without Algorithm 1 around it (the app baseline,
   # trees/app.yaml): the attempt above, shared by the YAML anchor
   insert_key_once:
