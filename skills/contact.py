@@ -300,6 +300,19 @@ class InsertParams(SkillParams):
         lo=0.0,
         hi=0.05,
     )
+    in_from: float | None = param(
+        None,
+        doc="with a search: the part is in once the hand is this deep from the start "
+        "without having rested (deeper than the surface can lie: the pre-insertion gap plus "
+        "its uncertainty, plus drop), and the PCAC task's force pushes it on as after a "
+        "found search. A part that slides straight in under the search's light push can "
+        "stall in its hole's friction short of z_lim, never resting on the surface (a cell "
+        "stopped at 24.4 of 26 mm at 3 N). Left out: only a rest and a drop tell",
+        unit="m",
+        lo=0.0,
+        hi=0.1,
+        open_lo=True,
+    )
     press_s: float = param(
         0.0,
         doc="at a rest, first push this long with the PCAC task's force before searching: a "
@@ -317,6 +330,11 @@ class InsertParams(SkillParams):
             raise ValueError(
                 f"search_radius_min ({self.search_radius_min:g} m) is above "
                 f"search_radius_max ({self.search_radius_max:g} m)"
+            )
+        if self.in_from is not None and not self.rest_from < self.in_from < self.z_lim:
+            raise ValueError(
+                f"in_from ({self.in_from:g} m) must lie between rest_from "
+                f"({self.rest_from:g} m) and z_lim ({self.z_lim:g} m)"
             )
         if self.search == "spiral":
             # the largest it may be: 3 sigma of a belief is clipped to search_radius_max
@@ -421,7 +439,10 @@ class Insert(_PcacSkill):
         if depth >= p.z_lim:
             return self._inserted(depth)
         if self._phase == "approach":
-            self._watch_rest(depth, now)
+            if p.in_from is not None and self._searching and depth >= p.in_from:
+                self._in_without_rest(depth)
+            else:
+                self._watch_rest(depth, now)
         elif self._phase == "search":
             if depth - self._rest_depth >= p.drop:
                 self._found()
@@ -499,6 +520,20 @@ class Insert(_PcacSkill):
             f"search: in at r {self._found_r * 1e3:.1f} mm after {self._search_s:.1f} s "
             f"(the spiral at r {self._spiral.radius_at(spiral_s) * 1e3:.1f} of "
             f"{self._spiral.radius * 1e3:.1f} mm)"
+        )
+
+    def _in_without_rest(self, depth: float) -> None:
+        """The part went in on the way down, deeper than the surface can lie: as after a
+        found search, the set point goes to the hand and the task's force pushes on."""
+        self.pcac.hold_path(recentre=True)
+        if self.pcac.desired_force[2] != self._task_force:
+            self.pcac.set_force(2, self._task_force)
+        self._found_r = self._lateral()
+        self._phase = "insert"
+        self.event(
+            f"in at {depth * 1e3:.1f} mm without a rest (in_from "
+            f"{self.params.in_from * 1e3:.1f} mm, r {self._found_r * 1e3:.1f} mm): pushing "
+            f"with {self._task_force:g} N"
         )
 
     def _inserted(self, depth: float) -> Status:

@@ -183,6 +183,39 @@ def test_a_rest_shallower_than_rest_from_is_the_part_in_the_air(model, configs) 
     assert text.startswith("search: rested at 3.0 mm with 3.0 N; spiral to r")
 
 
+def test_a_part_deeper_than_in_from_without_a_rest_is_in(model, configs) -> None:
+    """Slid straight in under the light push, never resting: 11 mm down it is still the
+    approach, 12.5 mm down (past in_from) the task's force pushes it home, no spiral."""
+    cell = make_cell(model, configs)
+    node = _insert(
+        cell,
+        pcac="insert_battery",
+        z_lim=0.026,
+        search="spiral",
+        search_force=3.0,
+        rest_from=0.002,
+        in_from=0.012,
+        timeout_s=40.0,
+    )
+    node.tick_once()
+    pcac = cell.robot.controller
+    _at_depth(cell, model, configs, node, 0.011)
+    tick(node, cell.robot, max_ticks=1)
+    assert pcac.desired_force[Z] == 3.0
+    _at_depth(cell, model, configs, node, 0.0125)
+    assert tick(node, cell.robot, max_ticks=1) == Status.RUNNING
+    (text,) = [t for t in cell.observer.texts if t.startswith("in at")]
+    assert text == "in at 12.5 mm without a rest (in_from 12.0 mm, r 0.0 mm): pushing with 8 N"
+    assert pcac.desired_force[Z] == configs.pcac["insert_battery"].force[Z] == 8.0
+    cell.robot.motion = _pressing
+    tick(node, cell.robot, max_ticks=60)  # still, pressing: no rest, no spiral now
+    assert not pcac.following
+    assert not [t for t in cell.observer.texts if t.startswith("search:")]
+    _at_depth(cell, model, configs, node, 0.0265)
+    assert tick(node, cell.robot, max_ticks=1) == Status.SUCCESS
+    assert cell.ctx.records["insert"].message == "inserted 26.5 mm, found at r 0.0 mm"
+
+
 def test_press_s_pushes_with_the_task_force_before_the_spiral(model, configs) -> None:
     """At rest, 0.3 s with the task's 14 N first; a part that does not go in gets the spiral
     with the light push."""
@@ -263,6 +296,10 @@ def test_search_params_that_leave_no_time_for_the_spiral_are_refused() -> None:
         build(InsertParams, {"search": "spiral"}, "tree.yaml", "insert")
     with pytest.raises(ValueError, match="search_radius_min"):
         InsertParams(search_radius_min=0.005, search_radius_max=0.004)
+    with pytest.raises(ValueError, match=r"in_from \(0.001 m\) must lie between rest_from"):
+        InsertParams(search="spiral", timeout_s=40.0, rest_from=0.002, in_from=0.001)
+    with pytest.raises(ValueError, match="and z_lim"):
+        InsertParams(search="spiral", timeout_s=40.0, z_lim=0.01, in_from=0.012)
     InsertParams(search="spiral", timeout_s=40.0)  # room for 6 s plus a 20 s spiral
     problem = Insert.check(InsertParams(pcac="insert_plug", search_force=3.0), SkillConfigs.load())
     assert problem is None

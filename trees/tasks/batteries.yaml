@@ -131,13 +131,17 @@ trees:
                                                           distance: -0.013, speed: 0.05}}
               # a light spiral on the hole's rim until the cell drops in (a cell shifts in
               # the grip: a wider search); the cell's end meets the rim 5.8-9.5 mm below the
-              # start (a rest shallower than 2 mm is the cell in the air)
+              # start (a rest shallower than 2 mm is the cell in the air). A cell that slides
+              # straight in never rests on the rim, and under the search's 3 N it stalled in
+              # the hole's friction short of z_lim (seed 9322's cell 2 at 24.4 of 26 mm, tuning
+              # seeds): 12 mm deep, past the deepest rim (9.5 mm) and the drop (1.5 mm), it is
+              # in and the task's 8 N pushes it home
               - Insert:
                   name: insert
                   params: {pcac: insert_battery, z_lim: 0.026, t_lim: 3.0, search: spiral,
                            search_force: 3.0, search_pitch: 0.0015, search_speed: 0.005,
                            drop: 0.0015, search_radius_max: 0.005, rest_from: 0.002,
-                           timeout_s: 14.0}
+                           in_from: 0.012, timeout_s: 14.0}
   # one attempt of the same insertion, without Algorithm 1 around it (the app baseline,
   # trees/app.yaml): the attempt above, shared by the YAML anchor
   insert_cell_once:
