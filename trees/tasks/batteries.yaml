@@ -14,12 +14,17 @@ trees:
               name: over tab
               params: {task: battery_lid, height: 0.05, nearest: home, symmetric: true,
                        symmetric_policy: fallback}
-          # the fingertips end on the lid around the tab: no integral pushing on through it.
-          # The last 1.5 cm at 0.1 m/s, as the whole line was (0.85 s; now 0.5 s)
+          # the fingertips end on the lid around the tab. The last 1.5 cm at 0.1 m/s, as the
+          # whole line was (0.85 s; now 0.5 s). With the hold's integral (it pushes the pads
+          # on the lid with at most motion.yaml's 10 N): without it, the joints' friction held
+          # seed 9607's hand still 3.9 mm and 1.7 deg short, touching nothing, and the line
+          # failed; on the ideal cell's seeds 5000-5049 the lid's skills all succeeded and left
+          # it shut four times (the tab slipped from a grip that high): cell 1's pick then
+          # stopped on its plate, 28-43 mm short. With it, 48/48 of 9600-9647 (46 without),
+          # 45/50 of ideal 5000-5049 (41), the tuning range's 23/24 as before
           - MoveLinear: {name: down to tab, params: {axis: z, frame: board, distance: -0.05,
                                                     speed: 0.3, acceleration: 3.0,
-                                                    final_distance: 0.015, final_speed: 0.1,
-                                                    hold_integral: false}}
+                                                    final_distance: 0.015, final_speed: 0.1}}
           - Grasp: {name: grasp tab, params: {width: 0.020, force: 10.0, eps: 0.002}}
           # the latch: push the tab 4 mm towards the hinge, then turn the lid about it. At
           # 1 cm/s reached in 0.05 s: the default ramp (4 x speed per second, 0.25 s each way)
