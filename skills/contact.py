@@ -323,9 +323,30 @@ class InsertParams(SkillParams):
         lo=0.0,
         hi=2.0,
     )
+    seated_from: float | None = param(
+        None,
+        doc="with press_s: a rest this deep from the start that the press leaves where it is "
+        "is the part at the bottom of its hole, seated short of z_lim: success instead of a "
+        "spiral. The part's start height is only as good as its place in the grip along z and "
+        "the board belief's depth (a plug seated 17.4 mm down where z_lim was 18 mm was "
+        "searched for, pulled out and tried again). Deeper than any rest short of the seat "
+        "(the plug's detent teeth: 9.5-10.8 mm). Left out: success only at z_lim",
+        unit="m",
+        lo=0.0,
+        hi=0.1,
+        open_lo=True,
+    )
     timeout_s: float = timeout_field(10.0)
 
     def __post_init__(self) -> None:
+        if self.seated_from is not None:
+            if self.press_s <= 0.0:
+                raise ValueError("seated_from needs press_s: only a press tells the bottom")
+            if not self.rest_from < self.seated_from < self.z_lim:
+                raise ValueError(
+                    f"seated_from ({self.seated_from:g} m) must lie between rest_from "
+                    f"({self.rest_from:g} m) and z_lim ({self.z_lim:g} m)"
+                )
         if self.search_radius_min > self.search_radius_max:
             raise ValueError(
                 f"search_radius_min ({self.search_radius_min:g} m) is above "
@@ -448,6 +469,8 @@ class Insert(_PcacSkill):
                 self._found()
             elif self._press_until is not None:
                 if now >= self._press_until:
+                    if p.seated_from is not None and self._rest_depth >= p.seated_from:
+                        return self._bottomed(depth)
                     self._start_spiral()
             elif self._search_s >= p.press_s + self._spiral.duration + SPIRAL_SETTLE_S:
                 return self.fail(
@@ -535,6 +558,18 @@ class Insert(_PcacSkill):
             f"{self.params.in_from * 1e3:.1f} mm, r {self._found_r * 1e3:.1f} mm): pushing "
             f"with {self._task_force:g} N"
         )
+
+    def _bottomed(self, depth: float) -> Status:
+        """At rest deeper than seated_from, and the press moved it no deeper: seated."""
+        p = self.params
+        with contextlib.suppress(RuntimeError):
+            self.output("insert_pose", self.hand_pose())
+        self.feedback_message = (
+            f"seated at {depth * 1e3:.1f} mm, short of z_lim {p.z_lim * 1e3:.1f} mm: "
+            f"{self._task_force:g} N for {p.press_s:g} s took it "
+            f"{(depth - self._rest_depth) * 1e3:.1f} mm deeper"
+        )
+        return Status.SUCCESS
 
     def _inserted(self, depth: float) -> Status:
         # built outside a tree (its ports never set up), nobody reads the pose

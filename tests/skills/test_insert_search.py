@@ -258,6 +258,39 @@ def test_a_part_that_goes_in_under_the_press_needs_no_spiral(model, configs) -> 
     assert tick(node, cell.robot, max_ticks=1) == Status.SUCCESS
 
 
+@pytest.mark.parametrize(("rest", "seated"), [(0.0155, True), (0.0145, False)])
+def test_a_deep_rest_the_press_leaves_there_is_seated(model, configs, rest, seated) -> None:
+    """At rest 15.5 mm down (past seated_from), the 0.3 s press takes it no deeper: seated,
+    success short of z_lim, no spiral; 14.5 mm down, the spiral starts as before."""
+    cell = make_cell(model, configs)
+    node = _insert(
+        cell,
+        pcac="insert_plug",
+        z_lim=0.018,
+        search="spiral",
+        search_force=3.0,
+        rest_from=0.0015,
+        press_s=0.3,
+        seated_from=0.015,
+        timeout_s=40.0,
+    )
+    node.tick_once()
+    _at_depth(cell, model, configs, node, rest)
+    text = _searching(cell, node)
+    assert text.startswith(f"search: rested at {rest * 1e3:.1f} mm with 3.0 N; pressing with 14")
+    status = tick(node, cell.robot, max_ticks=40)  # past the press's end
+    if seated:
+        assert status == Status.SUCCESS
+        assert cell.ctx.records["insert"].message == (
+            "seated at 15.5 mm, short of z_lim 18.0 mm: 14 N for 0.3 s took it 0.0 mm deeper"
+        )
+        np.testing.assert_allclose(Blackboard.get("/insert_pose"), model.fk(cell.robot.q))
+    else:
+        assert status == Status.RUNNING
+        assert cell.robot.controller.following
+        assert [t for t in cell.observer.texts if t.startswith("search: spiral to r")]
+
+
 def test_a_search_that_finds_nothing_fails_naming_the_radius(model, configs) -> None:
     cell = make_cell(model, configs)
     node = _insert(
@@ -300,6 +333,10 @@ def test_search_params_that_leave_no_time_for_the_spiral_are_refused() -> None:
         InsertParams(search="spiral", timeout_s=40.0, rest_from=0.002, in_from=0.001)
     with pytest.raises(ValueError, match="and z_lim"):
         InsertParams(search="spiral", timeout_s=40.0, z_lim=0.01, in_from=0.012)
+    with pytest.raises(ValueError, match="seated_from needs press_s"):
+        InsertParams(search="spiral", timeout_s=40.0, z_lim=0.018, seated_from=0.015)
+    with pytest.raises(ValueError, match=r"seated_from \(0.02 m\) must lie between"):
+        InsertParams(search="spiral", timeout_s=40.0, z_lim=0.018, press_s=0.3, seated_from=0.02)
     InsertParams(search="spiral", timeout_s=40.0)  # room for 6 s plus a 20 s spiral
     problem = Insert.check(InsertParams(pcac="insert_plug", search_force=3.0), SkillConfigs.load())
     assert problem is None

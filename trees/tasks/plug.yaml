@@ -87,10 +87,13 @@ trees:
                   # it off the mouth). A rest in the mouth (the nose 1-2.3 mm down its lead-in,
                   # wedged by friction) or deeper (the detent's teeth on the walls, 9.5-10.8
                   # mm) stays under the search's 3 N: the 14 N press first takes it in
-                  # (seeds 9300-9306, real)
+                  # (seeds 9300-9306, real). A rest 15 mm down or deeper that the press leaves
+                  # there is the plug seated: where the plug sits lower in the grip, its seat
+                  # lies short of z_lim (ideal seeds 5009-5024: seated at 15.6-17.9 mm, then
+                  # searched for, pulled out, tried again and lost)
                   params: {pcac: insert_plug, z_lim: 0.018, t_lim: 3.0, search: spiral,
                            search_force: 3.0, search_pitch: 0.0015, search_speed: 0.005,
-                           drop: 0.0015, rest_from: 0.0015, press_s: 0.3,
+                           drop: 0.0015, rest_from: 0.0015, press_s: 0.3, seated_from: 0.015,
                            timeout_s: 12.0}
   # one attempt of the same insertion, without Algorithm 1 around it (the app baseline,
   # trees/app.yaml): the attempt above, shared by the YAML anchor
