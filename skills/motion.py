@@ -450,6 +450,12 @@ class MoveArcParams(SkillParams):
         doc="turn the hand with the arc; false keeps its orientation (the handle pivots in the "
         "grip)",
     )
+    holding: bool = param(
+        False,
+        doc="the arc carries what the fingers grasp (the lid's tab): it fails at its end "
+        "unless the gripper still holds it. A tab that slips out lets the hand finish the arc "
+        "without the lid (which falls back shut)",
+    )
     timeout_s: float = timeout_field(15.0)
 
 
@@ -491,4 +497,11 @@ class MoveArc(Skill):
         dp = float(np.linalg.norm(self.hand_pose()[:3, 3] - self.controller.goal[:3, 3]))
         if dp > self.params.tolerance:
             return f"hand stopped {dp * 1e3:.1f} mm short of the arc's end (blocked?)"
+        if self.params.holding:
+            grip = self.ctx.gripper.state()
+            if not grip.is_grasped:
+                return (
+                    f"the grasp was lost on the way: the fingers at {grip.width * 1e3:.1f} mm "
+                    "hold nothing"
+                )
         return None

@@ -5,6 +5,7 @@ axes). The fake arm follows the joint trajectory perfectly, or is put at the lin
 from __future__ import annotations
 
 import numpy as np
+import pinocchio as pin
 import pytest
 from py_trees.blackboard import Blackboard
 from py_trees.common import Status
@@ -14,7 +15,7 @@ from control.ik import solve_ik
 from control.joint_controller import JointTrajectoryController
 from control.transforms import make_T, rot_x, rot_z, rotation_angle
 from skills.context import SkillConfigs
-from skills.motion import MoveLinear, MoveToTaskPose, MoveToTaskPoseParams
+from skills.motion import MoveArc, MoveLinear, MoveToTaskPose, MoveToTaskPoseParams
 from skills.task_poses import base_T_task
 
 from .fakes import follow_joint_trajectory, make_cell, tick
@@ -353,3 +354,45 @@ def test_a_blocked_line_fails_its_postcondition_with_the_distance_short(model, c
     assert cell.ctx.records["line"].message == (
         "postcondition: hand stopped 30.0 mm short of the line's end (blocked?)"
     )
+
+
+# -- MoveArc ----------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    ("holding", "grasped", "status"),
+    [
+        (True, True, Status.SUCCESS),
+        (True, False, Status.FAILURE),  # the tab slipped out: the lid stayed behind
+        (False, False, Status.SUCCESS),  # an arc that carries nothing does not ask
+    ],
+)
+def test_an_arc_that_carries_a_grasp_fails_where_the_grasp_was_lost(
+    model, configs, holding, grasped, status
+) -> None:
+    cell = make_cell(model, configs)
+    hand = model.fk(cell.robot.q)
+    pivot = np.linalg.inv(BOARD) @ np.append(hand[:3, 3] + [0.0, 0.05, 0.0], 1.0)
+    node = MoveArc(
+        "arc", cell.ctx, pivot=tuple(pivot[:3]), axis=(1.0, 0.0, 0.0), angle_deg=30.0,
+        turn_hand=False, holding=holding,
+    )  # fmt: skip
+    node.setup_ports({"board_pose": "/board_pose"})
+    Blackboard.set("/board_pose", np.array(BOARD))
+    cell.gripper.grasp(0.02, 10.0, 0.002)
+    tick(node, cell.robot, max_ticks=2)  # the controller's first cycle places the arc
+    # the arc's end: the hand turned 30 deg about the board's x through the pivot
+    centre, R1 = hand[:3, 3] + [0.0, 0.05, 0.0], pin.exp3(BOARD[:3, 0] * np.radians(30.0))
+    goal = hand.copy()
+    goal[:3, 3] = centre + R1 @ (hand[:3, 3] - centre)
+    (c,) = cell.observer.controllers
+    np.testing.assert_allclose(c.goal, goal, atol=1e-9)
+    cell.robot.arrive(solve_ik(model, goal, cell.robot.q, configs.motion.ik).q)
+    cell.gripper.is_grasped = grasped
+    cell.gripper.finger_width = 0.02 if grasped else 0.0
+    result = tick(node, cell.robot, max_ticks=1000)
+    assert result == status, cell.ctx.records["arc"].message
+    if status == Status.FAILURE:
+        assert cell.ctx.records["arc"].message == (
+            "postcondition: the grasp was lost on the way: the fingers at 0.0 mm hold nothing"
+        )

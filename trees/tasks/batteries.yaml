@@ -35,11 +35,13 @@ trees:
           # is a pivot parallel to the hinge: the hand keeps looking down and the tab turns
           # between the fingers. At 0.12 m/s (1.2 s, 0.4 s less) seed 3's (ideal) motion over
           # cell 1 was then held up 14 mm short, the lid not where the planner had it (not
-          # diagnosed): 0.08 m/s.
+          # diagnosed): 0.08 m/s. Holding: a tab that slipped from the fingers (ideal seed
+          # 5012, before the line down kept its integral) had let every skill of the lid
+          # succeed with the lid shut.
           - MoveArc:
               name: lift lid
               params: {pivot: [0.040, 0.0, 0.0255], axis: [-1.0, 0.0, 0.0], angle_deg: 108.0,
-                       turn_hand: false, tolerance: 0.01, speed: 0.08}
+                       turn_hand: false, tolerance: 0.01, speed: 0.08, holding: true}
           # 10 mm clear of the tab's ends (20 mm between the fingers) on either side: enough to
           # back off straight up (fully open, 0.08 m, took 0.6 s)
           - GripperMove: {name: release tab, params: {width: 0.04, speed: 0.1}}
