@@ -339,6 +339,9 @@ class InsertParams(SkillParams):
     timeout_s: float = timeout_field(10.0)
 
     def __post_init__(self) -> None:
+        for name in ("in_from", "seated_from"):
+            if getattr(self, name) is not None and self.search != "spiral":
+                raise ValueError(f"{name} needs search: spiral (it acts in the search's phases)")
         if self.seated_from is not None:
             if self.press_s <= 0.0:
                 raise ValueError("seated_from needs press_s: only a press tells the bottom")

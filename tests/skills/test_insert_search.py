@@ -333,6 +333,10 @@ def test_search_params_that_leave_no_time_for_the_spiral_are_refused() -> None:
         InsertParams(search="spiral", timeout_s=40.0, rest_from=0.002, in_from=0.001)
     with pytest.raises(ValueError, match="and z_lim"):
         InsertParams(search="spiral", timeout_s=40.0, z_lim=0.01, in_from=0.012)
+    with pytest.raises(ValueError, match="in_from needs search: spiral"):
+        InsertParams(z_lim=0.018, in_from=0.012)
+    with pytest.raises(ValueError, match="seated_from needs search: spiral"):
+        InsertParams(z_lim=0.018, press_s=0.3, seated_from=0.015)
     with pytest.raises(ValueError, match="seated_from needs press_s"):
         InsertParams(search="spiral", timeout_s=40.0, z_lim=0.018, seated_from=0.015)
     with pytest.raises(ValueError, match=r"seated_from \(0.02 m\) must lie between"):
