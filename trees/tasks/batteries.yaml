@@ -19,9 +19,9 @@ trees:
           # on the lid with at most motion.yaml's 10 N): without it, the joints' friction held
           # seed 9607's hand still 3.9 mm and 1.7 deg short, touching nothing, and the line
           # failed; on the ideal cell's seeds 5000-5049 the lid's skills all succeeded and left
-          # it shut four times (the tab slipped from a grip that high): cell 1's pick then
-          # stopped on its plate, 28-43 mm short. With it, 48/48 of 9600-9647 (46 without),
-          # 45/50 of ideal 5000-5049 (41), the tuning range's 23/24 as before
+          # it shut four times (on 5012 the tab slipped from the fingers in the lift): cell 1's
+          # pick then stopped on its plate, 28-43 mm short. With it, 48/48 of 9600-9647 (46
+          # without), 45/50 of ideal 5000-5049 (41), the tuning range's 23/24 as before
           - MoveLinear: {name: down to tab, params: {axis: z, frame: board, distance: -0.05,
                                                     speed: 0.3, acceleration: 3.0,
                                                     final_distance: 0.015, final_speed: 0.1}}
