@@ -339,26 +339,23 @@ class InsertParams(SkillParams):
     timeout_s: float = timeout_field(10.0)
 
     def __post_init__(self) -> None:
-        for name in ("in_from", "seated_from"):
-            if getattr(self, name) is not None and self.search != "spiral":
+        for name in ("in_from", "seated_from"):  # depths the search's phases act at
+            depth = getattr(self, name)
+            if depth is None:
+                continue
+            if self.search != "spiral":
                 raise ValueError(f"{name} needs search: spiral (it acts in the search's phases)")
-        if self.seated_from is not None:
-            if self.press_s <= 0.0:
-                raise ValueError("seated_from needs press_s: only a press tells the bottom")
-            if not self.rest_from < self.seated_from < self.z_lim:
+            if not self.rest_from < depth < self.z_lim:
                 raise ValueError(
-                    f"seated_from ({self.seated_from:g} m) must lie between rest_from "
+                    f"{name} ({depth:g} m) must lie between rest_from "
                     f"({self.rest_from:g} m) and z_lim ({self.z_lim:g} m)"
                 )
+        if self.seated_from is not None and self.press_s <= 0.0:
+            raise ValueError("seated_from needs press_s: only a press tells the bottom")
         if self.search_radius_min > self.search_radius_max:
             raise ValueError(
                 f"search_radius_min ({self.search_radius_min:g} m) is above "
                 f"search_radius_max ({self.search_radius_max:g} m)"
-            )
-        if self.in_from is not None and not self.rest_from < self.in_from < self.z_lim:
-            raise ValueError(
-                f"in_from ({self.in_from:g} m) must lie between rest_from "
-                f"({self.rest_from:g} m) and z_lim ({self.z_lim:g} m)"
             )
         if self.search == "spiral":
             # the largest it may be: 3 sigma of a belief is clipped to search_radius_max
@@ -530,13 +527,18 @@ class Insert(_PcacSkill):
             f"{self._spiral.duration:.1f} s"
         )
 
-    def _found(self) -> None:
-        """The tip is in: the set point stays at the hand, the task's force pushes on."""
+    def _go_in(self) -> None:
+        """The part is in its hole: the set point goes to the hand (no longer pulling it
+        against the hole's wall), the task's force pushes on to z_lim."""
         self.pcac.hold_path(recentre=True)
         if self.pcac.desired_force[2] != self._task_force:
             self.pcac.set_force(2, self._task_force)
         self._found_r = self._lateral()
         self._phase = "insert"
+
+    def _found(self) -> None:
+        """The tip dropped in during the search."""
+        self._go_in()
         if self._spiral is None:  # in while pressing, before the spiral
             self._press_until = None
             self.event(f"search: in at r {self._found_r * 1e3:.1f} mm while pressing")
@@ -549,13 +551,8 @@ class Insert(_PcacSkill):
         )
 
     def _in_without_rest(self, depth: float) -> None:
-        """The part went in on the way down, deeper than the surface can lie: as after a
-        found search, the set point goes to the hand and the task's force pushes on."""
-        self.pcac.hold_path(recentre=True)
-        if self.pcac.desired_force[2] != self._task_force:
-            self.pcac.set_force(2, self._task_force)
-        self._found_r = self._lateral()
-        self._phase = "insert"
+        """The part went in on the way down, deeper than the surface can lie."""
+        self._go_in()
         self.event(
             f"in at {depth * 1e3:.1f} mm without a rest (in_from "
             f"{self.params.in_from * 1e3:.1f} mm, r {self._found_r * 1e3:.1f} mm): pushing "
@@ -565,8 +562,7 @@ class Insert(_PcacSkill):
     def _bottomed(self, depth: float) -> Status:
         """At rest deeper than seated_from, and the press moved it no deeper: seated."""
         p = self.params
-        with contextlib.suppress(RuntimeError):
-            self.output("insert_pose", self.hand_pose())
+        self._write_pose()
         self.feedback_message = (
             f"seated at {depth * 1e3:.1f} mm, short of z_lim {p.z_lim * 1e3:.1f} mm: "
             f"{self._task_force:g} N for {p.press_s:g} s took it "
@@ -574,10 +570,14 @@ class Insert(_PcacSkill):
         )
         return Status.SUCCESS
 
-    def _inserted(self, depth: float) -> Status:
-        # built outside a tree (its ports never set up), nobody reads the pose
+    def _write_pose(self) -> None:
+        """``insert_pose``: the hand now (built outside a tree, its ports never set up,
+        nobody reads it)."""
         with contextlib.suppress(RuntimeError):
             self.output("insert_pose", self.hand_pose())
+
+    def _inserted(self, depth: float) -> Status:
+        self._write_pose()
         message = f"inserted {depth * 1e3:.1f} mm"
         if self._found_r is not None:
             message += f", found at r {self._found_r * 1e3:.1f} mm"
